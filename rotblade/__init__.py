@@ -1,0 +1,2 @@
+"""rotblade: natural frequencies of rotating blades."""
+__version__ = "0.1.0"
