@@ -1,1 +1,17 @@
-"""rotblade.forms"""
+"""UFL forms of rotblade: kinematics, St Venant-Kirchhoff material, rotating frame.
+
+Nothing here imports dolfinx: every builder takes UFL objects (coefficients,
+arguments, measures, constants) and returns UFL expressions or forms, so the
+same code serves dolfinx 0.5 and 0.9 and can be tested on an abstract ufl.Mesh.
+"""
+from .kinematics import deformation_gradient, green_lagrange, small_strain
+from .material import lame_parameters, svk_energy_density
+from .rotation import RotatingFrameTerms, kinetic_energy_density, full_kinetic_energy_density
+from .lagrangian import Lagrangian, eigen_forms
+
+__all__ = [
+    "deformation_gradient", "green_lagrange", "small_strain",
+    "lame_parameters", "svk_energy_density",
+    "RotatingFrameTerms", "kinetic_energy_density", "full_kinetic_energy_density",
+    "Lagrangian", "eigen_forms",
+]

@@ -1,0 +1,94 @@
+"""What a scene says about the blade, its material, its rotation and the effects to simulate.
+
+Plain frozen dataclasses, shared by every model (UFL solid, plate, numpy beams).
+Lengths in m, density in kg/m³, moduli in Pa, speeds in rad/s — or any other
+consistent set of units: nothing downstream assumes a unit scale.
+"""
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+def unit(v):
+    v = np.asarray(v, dtype=float)
+    return v / np.linalg.norm(v)
+
+
+@dataclass(frozen=True)
+class Blade:
+    """A straight blade of rectangular section: span × width × thickness, clamped at its root section.
+
+    `root` is the centre of the root section; `span_direction` points from the root
+    to the tip; `width_direction` lies along the section's wide side.  The thickness
+    direction completes a right-handed frame.
+    """
+    length: float
+    width: float
+    thickness: float
+    root: tuple = (0.0, 0.0, 0.0)
+    span_direction: tuple = (1.0, 0.0, 0.0)
+    width_direction: tuple = (0.0, 1.0, 0.0)
+
+    def frame(self):
+        """3×3 matrix whose columns are the span, width and thickness unit vectors."""
+        e1 = unit(self.span_direction)
+        e2 = np.asarray(self.width_direction, dtype=float)
+        e2 = unit(e2 - e2.dot(e1) * e1)
+        return np.column_stack([e1, e2, np.cross(e1, e2)])
+
+    def to_local(self, x):
+        """Global points (…, 3) to blade coordinates (span, width, thickness) from the root centre."""
+        return (np.asarray(x, dtype=float) - np.asarray(self.root)) @ self.frame()
+
+
+@dataclass(frozen=True)
+class Material:
+    density: float
+    youngs_modulus: float
+    poisson_ratio: float
+
+
+@dataclass(frozen=True)
+class Rotation:
+    """Rotation about the axis through `point` along `axis` at the listed speeds (rad/s)."""
+    axis: tuple = (0.0, 0.0, 1.0)
+    point: tuple = (0.0, 0.0, 0.0)
+    speeds: tuple = (0.0,)
+    reference_speed: float = 1.0
+
+    def omega_vector(self, omega):
+        return omega * unit(self.axis)
+
+
+@dataclass(frozen=True)
+class Effects:
+    """The physical effects a scene asks for; a term not asked for is never built."""
+    centrifugal_stiffening: bool = True   # prestress of the equilibrium in the tangent
+    spin_softening: bool = True           # the u-dependent centrifugal force, −ρ Ω×(Ω×u)
+    coriolis: bool = True                 # gyroscopic term 2ρ Ω×u̇ → quadratic eigenproblem
+    geometric_nonlinearity: bool = True   # Newton on Green–Lagrange vs one linear solve
+    poisson: bool = True                  # the given ν, or ν = 0
+
+    def needs_equilibrium(self, omega):
+        return omega != 0.0 and self.centrifugal_stiffening
+
+    def needs_gyroscopic(self, omega):
+        return omega != 0.0 and self.coriolis
+
+
+def labelling_frame(blade, rotation):
+    """Unit vectors (span, lag, flap) used to name modes.
+
+    Flap is out of the plane of rotation: the part of the axis normal to the span.
+    Lag lies in the plane of rotation, normal to the span.  A blade spinning about
+    its own span has no plane of rotation; its thickness direction is then flap.
+    """
+    Q = blade.frame()
+    span = Q[:, 0]
+    a = unit(rotation.axis)
+    flap = a - a.dot(span) * span
+    if np.linalg.norm(flap) < 1e-6:
+        flap = Q[:, 2]
+    flap = unit(flap)
+    lag = np.cross(flap, span)
+    return span, lag, flap

@@ -1,0 +1,140 @@
+"""The one bridge between dolfinx releases (0.5.2 on Debian 12, 0.9.0 on Debian 13).
+
+Every difference between releases is decided here by detecting a feature, never
+by parsing a version string.  The rest of rotblade calls these functions only.
+"""
+import inspect
+
+import numpy as np
+import ufl
+import dolfinx
+import dolfinx.fem
+import dolfinx.fem.petsc
+import dolfinx.mesh
+from mpi4py import MPI
+from petsc4py import PETSc
+
+_FORM_PARAMS = inspect.signature(dolfinx.fem.form).parameters
+#: 0.9 calls them form_compiler_options / jit_options, 0.5 form_compiler_params / jit_params
+_FC_KEY = "form_compiler_options" if "form_compiler_options" in _FORM_PARAMS else "form_compiler_params"
+_JIT_KEY = "jit_options" if "jit_options" in _FORM_PARAMS else "jit_params"
+
+
+def versions():
+    """Library versions, for results.json."""
+    import basix
+    import slepc4py
+    import petsc4py
+    return {
+        "dolfinx": dolfinx.__version__,
+        "basix": basix.__version__,
+        "ufl": getattr(ufl, "__version__", "unknown"),
+        "petsc": ".".join(map(str, PETSc.Sys.getVersion())),
+        "petsc4py": petsc4py.__version__,
+        "slepc4py": slepc4py.__version__,
+        "numpy": np.__version__,
+    }
+
+
+def box_mesh(comm, corners, cells):
+    """A hexahedral box mesh."""
+    return dolfinx.mesh.create_box(comm, [np.asarray(c, dtype=float) for c in corners],
+                                   list(cells), cell_type=dolfinx.mesh.CellType.hexahedron)
+
+
+def vector_space(mesh, degree, family="Lagrange"):
+    """Vector-valued Lagrange space of the mesh's geometric dimension."""
+    gdim = mesh.geometry.dim
+    if hasattr(dolfinx.fem, "functionspace"):
+        return dolfinx.fem.functionspace(mesh, (family, degree, (gdim,)))
+    return dolfinx.fem.VectorFunctionSpace(mesh, (family, degree))
+
+
+def form(a, jit_options=None):
+    """Compile a UFL form (forms carry their quadrature degree in their measures)."""
+    kwargs = {}
+    if jit_options:
+        kwargs[_JIT_KEY] = jit_options
+    return dolfinx.fem.form(a, **kwargs)
+
+
+def petsc_vec(f):
+    """The PETSc Vec behind a dolfinx Function."""
+    x = f.x
+    return x.petsc_vec if hasattr(x, "petsc_vec") else f.vector
+
+
+def constant(mesh, value):
+    """A dolfinx Constant (scalar or array) of PETSc's scalar type."""
+    return dolfinx.fem.Constant(mesh, np.asarray(value, dtype=PETSc.ScalarType))
+
+
+def create_matrix(a):
+    return dolfinx.fem.petsc.create_matrix(a)
+
+
+def create_vector(L):
+    return dolfinx.fem.petsc.create_vector(L)
+
+
+def assemble_matrix(A, a, bcs, diagonal):
+    """Assemble bilinear form a into PETSc matrix A (zeroed first), bc rows set to `diagonal`."""
+    A.zeroEntries()
+    dolfinx.fem.petsc.assemble_matrix(A, a, bcs=bcs, diagonal=diagonal)
+    A.assemble()
+    return A
+
+
+def assemble_residual(b, L, bcs):
+    """b = L(u) with zero on the Dirichlet rows.
+
+    rotblade's Dirichlet data are homogeneous and the iterate is zero on them, so
+    the Newton correction there is zero and no lifting (a second pass over the
+    boundary cells with the tangent form) is needed.
+    """
+    with b.localForm() as loc:
+        loc.set(0.0)
+    dolfinx.fem.petsc.assemble_vector(b, L)
+    b.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
+    dolfinx.fem.petsc.set_bc(b, bcs)
+    return b
+
+
+def locate_boundary_dofs(V, marker):
+    """Dofs of V on boundary facets where marker(x) is true (x has shape (3, n))."""
+    mesh = V.mesh
+    fdim = mesh.topology.dim - 1
+    facets = dolfinx.mesh.locate_entities_boundary(mesh, fdim, marker)
+    return dolfinx.fem.locate_dofs_topological(V, fdim, facets)
+
+
+def zero_dirichlet(V, dofs):
+    """Homogeneous Dirichlet condition u = 0 on `dofs`."""
+    zero = np.zeros(V.mesh.geometry.dim, dtype=PETSc.ScalarType)
+    return dolfinx.fem.dirichletbc(zero, dofs, V)
+
+
+def function(V, name=None):
+    f = dolfinx.fem.Function(V)
+    if name:
+        f.name = name
+    return f
+
+
+def scatter_forward(f):
+    f.x.scatter_forward()
+
+
+def owned_dof_coordinates(V):
+    """Coordinates (n_owned_nodes, 3) of the dof nodes this rank owns."""
+    n = V.dofmap.index_map.size_local
+    return V.tabulate_dof_coordinates()[:n]
+
+
+def global_size(V):
+    im = V.dofmap.index_map
+    return im.size_global * V.dofmap.index_map_bs
+
+
+def comm_world():
+    return MPI.COMM_WORLD

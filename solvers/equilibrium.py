@@ -1,0 +1,133 @@
+"""Static equilibrium R(u; Ω) = 0 under the centrifugal load, with PETSc SNES.
+
+The wrapper owns a SNES under the options prefix ``equilibrium_`` (so
+``-equilibrium_snes_monitor`` or ``-equilibrium_snes_linesearch_type l2`` tune
+it), checks the converged reason and turns a failure into EquilibriumError.
+
+Tolerances are relative to the load scale ‖R(0; Ω)‖ (the residual of the
+undeformed body, i.e. the centrifugal load), never absolute, so the same blade in
+other consistent units converges identically.  When a direct solve from the
+initial guess fails, the speed is approached by continuation in Ω.
+
+A `problem` provides: create_vector(), create_matrix(), F(x, b), J(x, A),
+set_speed(omega), load_norm() (‖R(0)‖ at the current speed), and a solution
+vector x it owns.
+"""
+from dataclasses import dataclass, field
+import time
+
+from petsc4py import PETSc
+
+from .options import frozen, petsc_options
+
+PREFIX = "equilibrium_"
+
+SNES_DEFAULTS = frozen({
+    "snes_type": "newtonls",
+    "snes_linesearch_type": "bt",
+    "snes_rtol": 0.0,          # the test is on the load scale (atol below), not on the initial guess
+    "snes_stol": 0.0,
+    "snes_max_it": 25,
+    "ksp_type": "preonly",
+    "pc_type": "lu",
+    "pc_factor_mat_solver_type": "mumps",
+})
+
+#: ‖R‖ ≤ RELATIVE_TOLERANCE · ‖R(0)‖ defines convergence (override: -equilibrium_snes_atol is
+#: taken relative too, see EquilibriumSolver.relative_tolerance)
+RELATIVE_TOLERANCE = 1e-10
+
+
+class EquilibriumError(RuntimeError):
+    """The equilibrium solve failed; the message names the solver and its converged reason."""
+
+
+_REASONS = {v: k for k, v in vars(PETSc.SNES.ConvergedReason).items() if isinstance(v, int)}
+
+
+def reason_name(reason):
+    return _REASONS.get(reason, str(reason))
+
+
+@dataclass
+class EquilibriumResult:
+    converged: bool
+    reason: str
+    iterations: int
+    residual_norm: float
+    load_norm: float
+    seconds: float
+    continuation_steps: list = field(default_factory=list)
+    method: str = "snes"
+
+
+class EquilibriumSolver:
+    """Newton (PETSc SNES) on the static residual of `problem`."""
+
+    def __init__(self, problem, comm, relative_tolerance=RELATIVE_TOLERANCE):
+        self.problem = problem
+        self.relative_tolerance = relative_tolerance
+        self.b = problem.create_vector()
+        self.A = problem.create_matrix()
+        self.snes = PETSc.SNES().create(comm)
+        self.snes.setOptionsPrefix(PREFIX)
+        self.snes.setFunction(lambda snes, x, b: problem.F(x, b), self.b)
+        self.snes.setJacobian(lambda snes, x, A, P: problem.J(x, A), self.A)
+        with petsc_options(PREFIX, SNES_DEFAULTS) as self.options:
+            self.snes.setFromOptions()
+
+    def _solve_at(self, omega):
+        self.problem.set_speed(omega)
+        scale = self.problem.load_norm()
+        if scale == 0.0:
+            self.problem.x.set(0.0)
+            return 0, "CONVERGED_FNORM_ABS", 0.0, scale
+        rtol, atol, stol, maxit = self.snes.getTolerances()
+        self.snes.setTolerances(rtol=rtol, atol=self.relative_tolerance * scale, stol=stol, max_it=maxit)
+        self.snes.solve(None, self.problem.x)
+        reason = self.snes.getConvergedReason()
+        fnorm = self.snes.getFunctionNorm()
+        return self.snes.getIterationNumber(), reason_name(reason), fnorm, scale
+
+    def solve(self, omega, previous_omega=None, max_halvings=8):
+        """Solve at speed `omega` from the current state; continuation in Ω on failure."""
+        t0 = time.perf_counter()
+        x_start = self.problem.x.copy()
+        its, reason, fnorm, scale = self._solve_at(omega)
+        steps = []
+        if not reason.startswith("CONVERGED"):
+            # continuation: from the last good speed (or rest) towards omega in growing steps
+            x_start.copy(self.problem.x)
+            good = previous_omega if previous_omega is not None else 0.0
+            if good == 0.0:
+                self.problem.x.set(0.0)
+            step = (omega - good) / 2
+            halvings = 0
+            while good != omega:
+                target = omega if abs(omega - good) <= abs(step) else good + step
+                x_good = self.problem.x.copy()
+                its_c, reason, fnorm, scale = self._solve_at(target)
+                steps.append((target, reason, its_c))
+                its += its_c
+                if reason.startswith("CONVERGED"):
+                    good = target
+                    step *= 1.5
+                else:
+                    x_good.copy(self.problem.x)
+                    step /= 2
+                    halvings += 1
+                    if halvings > max_halvings:
+                        break
+            self.problem.set_speed(omega)
+        result = EquilibriumResult(reason.startswith("CONVERGED"), reason, its, fnorm, scale,
+                                   time.perf_counter() - t0, steps)
+        if not result.converged:
+            raise EquilibriumError(
+                f"PETSc SNES ({self.snes.getType()}, prefix '{PREFIX}') did not converge at "
+                f"Ω = {omega:.6g} rad/s: converged reason {reason} after {its} iterations, "
+                f"‖R‖ = {fnorm:.3e} against load ‖R(0)‖ = {scale:.3e}"
+                + (f"; continuation stopped after {len(steps)} steps" if steps else ""))
+        return result
+
+    def destroy(self):
+        self.snes.destroy()

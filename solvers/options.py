@@ -1,0 +1,57 @@
+"""PETSc options: defaults a solver wrapper owns, overridden by whatever the user gave.
+
+A wrapper declares its defaults as a frozen mapping.  While it configures its
+PETSc object, each default is inserted into the global options database only if
+the user (command line, PETSC_OPTIONS) has not set that key; afterwards the
+inserted defaults are removed again, so they cannot leak into another solver.
+"""
+from contextlib import contextmanager
+from types import MappingProxyType
+
+from petsc4py import PETSc
+
+
+def frozen(d):
+    """A read-only view of a defaults dict."""
+    return MappingProxyType(dict(d))
+
+
+def _text(value):
+    if value is True or value is None:
+        return ""
+    if value is False:
+        return "false"
+    return str(value)
+
+
+@contextmanager
+def petsc_options(prefix, defaults):
+    """Insert `defaults` under `prefix` where the user did not set them; yield the effective options."""
+    opts = PETSc.Options()
+    inserted = []
+    effective = {}
+    for key, value in defaults.items():
+        name = prefix + key
+        if not opts.hasName(name):
+            opts.setValue(name, _text(value))
+            inserted.append(name)
+    for key in defaults:
+        name = prefix + key
+        effective[name] = opts.getString(name, "")
+    try:
+        yield effective
+    finally:
+        for name in inserted:
+            opts.delValue(name)
+
+
+def user_options(prefix=""):
+    """All options currently in the database (those given by the user), optionally filtered by prefix."""
+    allopts = PETSc.Options().getAll()
+    return {k: v for k, v in allopts.items() if k.startswith(prefix)}
+
+
+def insert_command_line(args):
+    """Put PETSc/SLEPc command-line options (['-pep_type', 'linear', '-pep_view', ...]) into the database."""
+    if args:
+        PETSc.Options().insertString(" ".join(args))
