@@ -67,7 +67,7 @@ class Solid3D:
         dx = ufl.dx(domain=mesh, metadata={"quadrature_degree": self.quadrature_degree})
         X = ufl.SpatialCoordinate(mesh)
         lmbda, mu = lame_parameters(self.E, self.nu)
-        psi = svk_energy_density(green_lagrange(deformation_gradient(self.u)), lmbda, mu)
+        psi = svk_energy_density(green_lagrange(self.u), lmbda, mu)
         terms = RotatingFrameTerms(centrifugal_load=True, spin_softening=effects.spin_softening,
                                    coriolis=effects.coriolis)
         T = kinetic_energy_density(self.rho, self.v, self.u, X - self.axis_point, self.Omega, terms,
@@ -119,14 +119,18 @@ class Solid3D:
     def create_matrix(self):
         return compat.create_matrix(self.form("tangent"))
 
-    def F(self, x, b):
+    def _set_state(self, x):
         if x is not self.x:
             x.copy(self.x)
         self.x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
+
+    def F(self, x, b):
+        self._set_state(x)
         self._count("residual")
         compat.assemble_residual(b, self.form("residual"), self.bcs)
 
     def J(self, x, A):
+        self._set_state(x)
         self._count("tangent")
         compat.assemble_matrix(A, self.form("tangent"), self.bcs, 1.0)
 
@@ -143,8 +147,19 @@ class Solid3D:
         return n
 
     def reset(self):
+        """Back to the undeformed state."""
         self.x.set(0.0)
         compat.scatter_forward(self.u)
+
+    def save_state(self):
+        return self.x.copy()
+
+    def restore_state(self, state):
+        if state is None:
+            self.reset()
+        else:
+            state.copy(self.x)
+            compat.scatter_forward(self.u)
 
     # -- the eigenproblem ---------------------------------------------------------------
     def operators(self, omega):

@@ -4,6 +4,7 @@ Every difference between releases is decided here by detecting a feature, never
 by parsing a version string.  The rest of rotblade calls these functions only.
 """
 import inspect
+import logging
 
 import numpy as np
 import ufl
@@ -51,11 +52,20 @@ def vector_space(mesh, degree, family="Lagrange"):
 
 
 def form(a, jit_options=None):
-    """Compile a UFL form (forms carry their quadrature degree in their measures)."""
+    """Compile a UFL form (forms carry their quadrature degree in their measures).
+
+    The C compiler's build log, which the JIT emits at INFO level, is kept off the terminal.
+    """
     kwargs = {}
     if jit_options:
         kwargs[_JIT_KEY] = jit_options
-    return dolfinx.fem.form(a, **kwargs)
+    root = logging.getLogger()
+    level = root.level
+    root.setLevel(max(level, logging.WARNING))
+    try:
+        return dolfinx.fem.form(a, **kwargs)
+    finally:
+        root.setLevel(level)
 
 
 def petsc_vec(f):

@@ -51,6 +51,10 @@ PEP_DEFAULTS = frozen({
 #: (divergence/flutter) or a solver error.
 REAL_PART_FLAG = 1e-6
 
+#: a converged pair whose backward error exceeds this is not an eigenpair of the
+#: problem (e.g. a spurious value accepted by a loose user convergence test)
+BACKWARD_ERROR_LIMIT = 1e-6
+
 
 class EigenSolveError(RuntimeError):
     """The eigen solver did not deliver the requested eigenpairs."""
@@ -147,7 +151,16 @@ def _solve_eps(K, M, nmodes):
         modes.append(Mode(lam, _local(xr) + 1j * _local(xi), float(err)))
     modes.sort(key=lambda m: abs(m.eigenvalue))
     eps.destroy()
+    _check_backward_errors(modes[:nmodes], "EPS")
     return ModeSet(modes[:nmodes], "EPS", dict(effective), its, nconv)
+
+
+def _check_backward_errors(modes, solver):
+    bad = [m for m in modes if not m.backward_error <= BACKWARD_ERROR_LIMIT]
+    if bad:
+        worst = max(m.backward_error for m in bad)
+        raise EigenSolveError(f"SLEPc {solver}: {len(bad)} of {len(modes)} eigenpairs have a backward error "
+                              f"above {BACKWARD_ERROR_LIMIT:g} (worst {worst:.2e}): not eigenpairs of the problem")
 
 
 def _solve_pep(K, G, M, nmodes):
@@ -155,7 +168,9 @@ def _solve_pep(K, G, M, nmodes):
     pep.setOperators([K, G, M])
     # eigenvalues come in pairs ±iω (and conjugates): ask for both members of each pair
     nev = 2 * nmodes + 2
-    pep.setDimensions(nev)
+    # TOAR restarts stall on the gyroscopic problem with SLEPc's default basis size
+    # (≈ 2 nev): 174 restarts at 0.1 ω0 on the paper blade; 2 nev + 12 needs one.
+    pep.setDimensions(nev, 2 * nev + 12)
     with petsc_options("", PEP_DEFAULTS) as effective:
         pep.setFromOptions()
     pep.solve()
@@ -176,4 +191,5 @@ def _solve_pep(K, G, M, nmodes):
         raise EigenSolveError(f"SLEPc PEP ({effective.get('pep_type', 'toar')}) delivered {len(modes)} of "
                               f"{nmodes} requested eigenpairs ({nconv} converged eigenvalues) after {its} "
                               f"iterations (converged reason {reason})")
+    _check_backward_errors(modes[:nmodes], "PEP")
     return ModeSet(modes[:nmodes], "PEP", dict(effective), its, nconv)

@@ -26,7 +26,7 @@ SNES_DEFAULTS = frozen({
     "snes_type": "newtonls",
     "snes_linesearch_type": "bt",
     "snes_rtol": 0.0,          # the test is on the load scale (atol below), not on the initial guess
-    "snes_stol": 0.0,
+    "snes_stol": 1e-10,        # converged when the Newton correction is 1e-10 of the displacement
     "snes_max_it": 25,
     "ksp_type": "preonly",
     "pc_type": "lu",
@@ -35,7 +35,7 @@ SNES_DEFAULTS = frozen({
 
 #: ‖R‖ ≤ RELATIVE_TOLERANCE · ‖R(0)‖ defines convergence (override: -equilibrium_snes_atol is
 #: taken relative too, see EquilibriumSolver.relative_tolerance)
-RELATIVE_TOLERANCE = 1e-10
+RELATIVE_TOLERANCE = 1e-9
 
 
 class EquilibriumError(RuntimeError):
@@ -69,6 +69,9 @@ class EquilibriumSolver:
         self.relative_tolerance = relative_tolerance
         self.b = problem.create_vector()
         self.A = problem.create_matrix()
+        # SNES iterates on its own vector: the line search evaluates trial points, which
+        # the problem copies into its displacement, so the two must not be the same Vec
+        self.xs = problem.x.duplicate()
         self.snes = PETSc.SNES().create(comm)
         self.snes.setOptionsPrefix(PREFIX)
         self.snes.setFunction(lambda snes, x, b: problem.F(x, b), self.b)
@@ -84,7 +87,9 @@ class EquilibriumSolver:
             return 0, "CONVERGED_FNORM_ABS", 0.0, scale
         rtol, atol, stol, maxit = self.snes.getTolerances()
         self.snes.setTolerances(rtol=rtol, atol=self.relative_tolerance * scale, stol=stol, max_it=maxit)
-        self.snes.solve(None, self.problem.x)
+        self.problem.x.copy(self.xs)
+        self.snes.solve(None, self.xs)
+        self.xs.copy(self.problem.x)
         reason = self.snes.getConvergedReason()
         fnorm = self.snes.getFunctionNorm()
         return self.snes.getIterationNumber(), reason_name(reason), fnorm, scale
@@ -131,3 +136,36 @@ class EquilibriumSolver:
 
     def destroy(self):
         self.snes.destroy()
+
+
+def solve_linear(problem, comm, omega):
+    """Small-strain equilibrium: one solve K(0) u = −R(0) (the scene turned geometric nonlinearity off).
+
+    K(0) is the tangent of the same Lagrangian at rest (linear elasticity, plus spin
+    softening if asked for); the prestress of the resulting u still enters the
+    eigen-tangent, as in a linear-prestress analysis.
+    """
+    t0 = time.perf_counter()
+    problem.set_speed(omega)
+    problem.x.set(0.0)
+    b, A = problem.create_vector(), problem.create_matrix()
+    problem.F(problem.x, b)
+    scale = b.norm()
+    problem.J(problem.x, A)
+    ksp = PETSc.KSP().create(comm)
+    ksp.setOptionsPrefix(PREFIX)
+    ksp.setOperators(A)
+    with petsc_options(PREFIX, {k: v for k, v in SNES_DEFAULTS.items() if not k.startswith("snes")}):
+        ksp.setFromOptions()
+    dx = problem.x.duplicate()
+    ksp.solve(b, dx)
+    reason = ksp.getConvergedReason()
+    problem.x.axpy(-1.0, dx)
+    problem.F(problem.x, b)
+    fnorm = b.norm()
+    ksp.destroy(), A.destroy(), b.destroy(), dx.destroy()
+    if reason < 0:
+        raise EquilibriumError(f"PETSc KSP (prefix '{PREFIX}') failed on the linear equilibrium at "
+                               f"Ω = {omega:.6g} rad/s: converged reason {reason}")
+    # the linear solution does not satisfy the nonlinear residual; report how far it is
+    return EquilibriumResult(True, "LINEAR", 1, fnorm, scale, time.perf_counter() - t0, method="linear")

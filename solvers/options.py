@@ -51,7 +51,17 @@ def user_options(prefix=""):
     return {k: v for k, v in allopts.items() if k.startswith(prefix)}
 
 
-def insert_command_line(args):
-    """Put PETSc/SLEPc command-line options (['-pep_type', 'linear', '-pep_view', ...]) into the database."""
+@contextmanager
+def command_line_options(args):
+    """PETSc/SLEPc command-line options (['-pep_type', 'linear', '-pep_view', ...]) in the database
+    for the duration of a run; removed afterwards so an in-process caller starts clean."""
+    opts = PETSc.Options()
+    before = set(opts.getAll())
     if args:
-        PETSc.Options().insertString(" ".join(args))
+        opts.insertString(" ".join(args))
+    added = [k for k in opts.getAll() if k not in before]
+    try:
+        yield added
+    finally:
+        for k in added:
+            opts.delValue("-" + k)

@@ -1,0 +1,315 @@
+"""Absolute nodal coordinate formulation: what the four ANCF models share (Sections 4–5, App. 1–2).
+
+Position field r = S(x, y, z) e (30) with S = [S₁ 1, S₂ 1, …] (59): every nodal "slot"
+(a position or a gradient vector) multiplies a scalar shape function.  Hence
+
+* the mass matrix is constant, M = M_s ⊗ 1₃ with M_s = ∫ρ SₖSₗ dV (75);
+* in the frame rotating with Ω (50)–(56) the Coriolis matrix is Ĉ = 2 M_s ⊗ Ω̃ and the
+  centrifugal stiffness M_s ⊗ Ω̃² (AᵀȦ = θ̇Ĩ, AᵀÄ = −θ̇²A₀ᵣ, (57)–(58)), here for any Ω and
+  axis point p, from T = ½∫ρ|ṙ + Ω×(r − p)|² dV with r = S q;
+* every strain the paper uses — Green–Lagrange (33), the elastic-line strains and
+  curvatures (36) — is a quadratic form of vectors gₐ = Dₐ e (gradients of r):
+      εᵢ = Σₐᵦ Qᵢₐᵦ gₐ·gᵦ + cᵢ,
+  and the stored energy is ½ εᵀ C ε.  `StrainTerm` differentiates that energy once,
+  in closed form, for all models:
+      ∂εᵢ/∂eₖ = 2 Σₐᵦ Qᵢₐᵦ Dₐₖ gᵦ,     ∂²εᵢ/∂eₖ∂eₗ = 2 Σₐᵦ Qᵢₐᵦ Dₐₖ Dᵦₗ 1₃,
+      R = Σ σᵢ ∂εᵢ/∂e (34)/(40),   K = Σ (∂ε/∂e)ᵀ C (∂ε/∂e) + Σ σᵢ ∂²εᵢ/∂e².
+Element routines are vectorised over elements and quadrature points (einsum).
+
+Coordinates: q (full) are the absolute nodal coordinates in the rotating frame, slot by
+slot; the root constraints (63) fix r, r_y|x, r_y|z and r_z|x, so q = B q_i + γ (54)
+with B a selection and γ the reference values of the fixed entries.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+from .base import BeamModel
+
+
+def isotropic_voigt(E, nu):
+    """Elastic coefficients (Voigt, engineering shear: ε = [xx, yy, zz, γyz, γxz, γxy]) [5]."""
+    lam = E * nu / ((1.0 + nu) * (1.0 - 2.0 * nu))
+    mu = E / (2.0 * (1.0 + nu))
+    C = np.zeros((6, 6))
+    C[:3, :3] = lam
+    C[np.arange(3), np.arange(3)] = lam + 2.0 * mu
+    C[np.arange(3, 6), np.arange(3, 6)] = mu
+    return C
+
+
+def green_lagrange_forms():
+    """(Q, c) of the Green–Lagrange strains (33) on the gradients (r,x, r,y, r,z)."""
+    Q = np.zeros((6, 3, 3))
+    for i in range(3):
+        Q[i, i, i] = 0.5                                    # ε_ii = ½(r,i·r,i − 1)
+    for i, (a, b) in zip((3, 4, 5), ((1, 2), (0, 2), (0, 1))):
+        Q[i, a, b] = Q[i, b, a] = 0.5                       # γ_ab = r,a·r,b
+    c = np.array([-0.5, -0.5, -0.5, 0.0, 0.0, 0.0])
+    return Q, c
+
+
+@dataclass
+class StrainTerm:
+    """A stored energy ½ εᵀ C ε with εᵢ(q) = Σ Qᵢₐᵦ gₐ(q)·gᵦ(q) + cᵢ at each quadrature point.
+
+    D (nq, nA, ns)  gₐ = Σₖ D[q, a, k] eₖ (eₖ the 3-vector of slot k)
+    Q (nI, nA, nA)  symmetric in (a, b);  c (nI,)
+    C (nI, nI) and weights w (nq,)  → energy Σ_q w_q ½ ε_qᵀ C ε_q,  or
+    C_coupled (nq·nI, nq·nI)        → energy ½ ε_flatᵀ C_coupled ε_flat (strains of different
+                                      points coupled, e.g. a Hellinger–Reissner condensation)
+    """
+    D: np.ndarray
+    Q: np.ndarray
+    c: np.ndarray
+    C: np.ndarray = None
+    w: np.ndarray = None
+    C_coupled: np.ndarray = None
+
+    def __post_init__(self):
+        self.Q = 0.5 * (self.Q + np.swapaxes(self.Q, 1, 2))
+        self.QD = np.einsum("iab,qak->qibk", self.Q, self.D)      # (nq, nI, nA, ns)
+
+    def strains(self, Xe):
+        g = np.einsum("qak,ekd->eqad", self.D, Xe)
+        return g, np.einsum("iab,eqad,eqbd->eqi", self.Q, g, g) + self.c
+
+    def _stress(self, eps):
+        if self.C_coupled is not None:
+            E, nq, nI = eps.shape
+            return (eps.reshape(E, nq * nI) @ self.C_coupled).reshape(E, nq, nI)
+        return np.einsum("ij,eqj->eqi", self.C, eps) * self.w[None, :, None]
+
+    def energy(self, Xe):
+        _, eps = self.strains(Xe)
+        return 0.5 * np.einsum("eqi,eqi->e", eps, self._stress(eps))
+
+    def forces(self, Xe, with_tangent=True):
+        """Element gradient (E, ns, 3) and Hessian (E, ns·3, ns·3) of the energy."""
+        g, eps = self.strains(Xe)
+        sig = self._stress(eps)
+        deps = 2.0 * np.einsum("qibk,eqbd->eqikd", self.QD, g)      # ∂ε/∂e
+        r = np.einsum("eqi,eqikd->ekd", sig, deps)
+        if not with_tangent:
+            return r, None
+        E, nq, nI, ns, _ = deps.shape
+        Bm = deps.reshape(E, nq, nI, ns * 3)
+        if self.C_coupled is not None:
+            Bf = Bm.reshape(E, nq * nI, ns * 3)
+            Km = np.swapaxes(Bf, 1, 2) @ (self.C_coupled @ Bf)
+        else:
+            CB = np.einsum("ij,eqjn->eqin", self.C, Bm) * self.w[None, :, None, None]
+            Km = np.swapaxes(Bm.reshape(E, nq * nI, -1), 1, 2) @ CB.reshape(E, nq * nI, -1)
+        SQ = np.einsum("eqi,iab->eqab", sig, self.Q)
+        Kg = 2.0 * np.einsum("qak,eqab,qbl->ekl", self.D, SQ, self.D, optimize=True)
+        Kg = (Kg[:, :, None, :, None] * np.eye(3)[None, None, :, None, :]).reshape(E, ns * 3, ns * 3)
+        return r, Km + Kg
+
+
+# -- shape functions, Appendix 1 ------------------------------------------------
+_P = np.polynomial.Polynomial
+
+# beam (65): S_k = f_k(ξ) m_k with m_k ∈ {1, y, z};  S₃ = lη(1 − ξ) = y(1 − ξ), S₄ = z(1 − ξ) …
+_BEAM = [  # (polynomial in ξ, scale by l?, monomial)
+    (_P([1, 0, -3, 2]), False, None), (_P([0, 1, -2, 1]), True, None),
+    (_P([1, -1]), False, "y"), (_P([1, -1]), False, "z"),
+    (_P([0, 0, 3, -2]), False, None), (_P([0, 0, -1, 1]), True, None),
+    (_P([0, 1]), False, "y"), (_P([0, 1]), False, "z"),
+]
+
+
+def beam_shape_functions(l, xi, y, z, dx=0, dy=0, dz=0):
+    """∂^(dx+dy+dz) S_k / ∂x^dx ∂y^dy ∂z^dz of the 24-DOF beam element (64)–(65), shape (npts, 8)."""
+    xi, y, z = (np.asarray(a, dtype=float) for a in np.broadcast_arrays(xi, y, z))
+    out = []
+    for f, scaled, mono in _BEAM:
+        fx = f.deriv(dx)(xi) / l ** dx * (l if scaled else 1.0) if dx else f(xi) * (l if scaled else 1.0)
+        if mono is None:
+            m = np.ones_like(y) if (dy == 0 and dz == 0) else np.zeros_like(y)
+        elif mono == "y":
+            m = (y if dy == 0 else np.ones_like(y) if dy == 1 else np.zeros_like(y)) * (dz == 0)
+        else:
+            m = (z if dz == 0 else np.ones_like(z) if dz == 1 else np.zeros_like(z)) * (dy == 0)
+        out.append(fx * m)
+    return np.stack(out, axis=-1)
+
+
+# plate (67): S_k = f_k(ξ) g_k(η) m_k, m_k ∈ {1, z}, ζ = z/h so hζ = z; η = y/w from the edge
+_H0, _H1 = _P([1, 0, -3, 2]), _P([0, 1, -2, 1])       # (2t+1)(t−1)², t(t−1)²
+_H2, _H3 = _P([0, 0, 3, -2]), _P([0, 0, -1, 1])       # −t²(2t−3),    t²(t−1)
+_L0, _L1 = _P([1, -1]), _P([0, 1])                    # 1 − t, t
+_PLATE = [  # (f(ξ), ξ-scale, g(η), η-scale, z?)   node A: S1–S4, B: S5–S8, C: S9–S12, D: S13–S16
+    (_H0, 0, _H0, 0, 0), (_H1, 1, _H0, 0, 0), (_H0, 0, _H1, 1, 0), (_L0, 0, _L0, 0, 1),
+    (_H2, 0, _H0, 0, 0), (_H3, 1, _H0, 0, 0), (_H2, 0, _H1, 1, 0), (_L1, 0, _L0, 0, 1),
+    (_H2, 0, _H2, 0, 0), (_H3, 1, _H2, 0, 0), (_H2, 0, _H3, 1, 0), (_L1, 0, _L1, 0, 1),
+    (_H0, 0, _H2, 0, 0), (_H1, 1, _H2, 0, 0), (_H0, 0, _H3, 1, 0), (_L0, 0, _L1, 0, 1),
+]
+
+
+def plate_shape_functions(l, w, xi, eta, z, dx=0, dy=0, dz=0):
+    """Derivatives of the 48-DOF plate element (66)–(67), shape (npts, 16).
+
+    (67) written as products: e.g. S₁ = (2ξ+1)(ξ−1)²·(2η+1)(η−1)², S₄ = hζ(ξ−1)(η−1)
+    = z(1−ξ)(1−η), S₁₀ = −lη²ξ²(ξ−1)(2η−3) = lξ²(ξ−1)·(−η²(2η−3)); the signs of (67)
+    are absorbed in the factors (−ξ²(2ξ−3) = 3ξ² − 2ξ³ etc.).
+    """
+    xi, eta, z = (np.asarray(a, dtype=float) for a in np.broadcast_arrays(xi, eta, z))
+    out = []
+    for f, fs, g, gs, hz in _PLATE:
+        fx = f.deriv(dx)(xi) / l ** dx * (l if fs else 1.0) if dx else f(xi) * (l if fs else 1.0)
+        gy = g.deriv(dy)(eta) / w ** dy * (w if gs else 1.0) if dy else g(eta) * (w if gs else 1.0)
+        if hz:
+            m = z if dz == 0 else (np.ones_like(z) if dz == 1 else np.zeros_like(z))
+        else:
+            m = np.ones_like(z) if dz == 0 else np.zeros_like(z)
+        out.append(fx * gy * m)
+    return np.stack(out, axis=-1)
+
+
+class ANCFModel(BeamModel):
+    """Rotating-frame ANCF model: a mesh of slots, strain terms, a consistent mass.
+
+    Subclasses define `_mesh()` (node coordinates, element slots, constrained entries),
+    `_terms()` (list of StrainTerm) and `_mass_quadrature()`.
+    """
+    SLOTS_PER_NODE = 4   # r, r_x, r_y, r_z  (31)/(47)
+
+    def _setup(self, **options):
+        self._options(**options)
+        self.nodes, self.elem_slots, fixed = self._mesh()
+        nn = self.nodes.shape[0]
+        self.nslot = nn * self.SLOTS_PER_NODE
+        self.nfull = 3 * self.nslot
+        q0 = np.zeros((self.nslot, 3))
+        q0[0::4] = self.nodes
+        q0[1::4] = (1.0, 0.0, 0.0)
+        q0[2::4] = (0.0, 1.0, 0.0)
+        q0[3::4] = (0.0, 0.0, 1.0)
+        self.q0_full = q0.ravel()
+        mask = np.ones(self.nfull, dtype=bool)
+        mask[np.asarray(fixed, dtype=int)] = False
+        self.free = np.flatnonzero(mask)
+        self.gamma = np.where(mask, 0.0, self.q0_full)          # (54)
+        ns = self.elem_slots.shape[1]
+        self.ns = ns
+        self.elem_dofs = (3 * self.elem_slots[:, :, None] + np.arange(3)).reshape(-1, 3 * ns)
+        # consistent mass (75): M = M_s ⊗ 1₃ and ∫ρS (for the axis-point load)
+        S, w, self._mass_points = self._mass_quadrature()      # (nq, ns), (nq,)
+        me = self.density * np.einsum("qk,ql,q->kl", S, S, w)
+        mv = self.density * np.einsum("qk,q->k", S, w)
+        E = self.elem_slots.shape[0]
+        self.Ms = np.zeros((self.nslot, self.nslot))
+        np.add.at(self.Ms, (self.elem_slots[:, :, None], self.elem_slots[:, None, :]),
+                  np.broadcast_to(me, (E, ns, ns)))
+        self.mvec = np.bincount(self.elem_slots.ravel(),
+                                weights=np.broadcast_to(mv, (E, ns)).ravel(), minlength=self.nslot)
+        self._S_mass, self._w_mass = S, w
+        self.terms = self._terms()
+        a = self.omega_axis
+        self._P1 = np.eye(3) - np.outer(a, a)                      # Ω̃ᵀΩ̃ / ω²
+        self._A1 = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])  # Ω̃ / ω
+        self._MsP1 = np.kron(self.Ms, self._P1)
+        self._load1 = self._MsP1 @ self.q0_full - np.kron(self.mvec, self._P1 @ self.axis_point)
+        self._Mfull = np.kron(self.Ms, np.eye(3))
+
+    def _options(self, **options):
+        if options:
+            raise TypeError(f"{type(self).__name__}: unknown options {sorted(options)}")
+
+    @property
+    def ndofs(self):
+        return self.free.size
+
+    def reference_state(self):
+        return self.q0_full[self.free].copy()
+
+    def full_coordinates(self, q):
+        """q = B q_i + γ (54)."""
+        x = self.gamma.copy()
+        x[self.free] = q
+        return x
+
+    def _element_coordinates(self, q):
+        return self.full_coordinates(q).reshape(self.nslot, 3)[self.elem_slots]   # (E, ns, 3)
+
+    def strain_energy(self, q):
+        Xe = self._element_coordinates(np.asarray(q, dtype=float))
+        return float(sum(t.energy(Xe).sum() for t in self.terms))
+
+    def _elastic(self, q, with_tangent):
+        Xe = self._element_coordinates(np.asarray(q, dtype=float))
+        r = np.zeros(self.nfull)
+        K = np.zeros((self.nfull, self.nfull)) if with_tangent else None
+        idx = self.elem_dofs
+        for t in self.terms:
+            re, ke = t.forces(Xe, with_tangent)
+            r += np.bincount(idx.ravel(), weights=re.reshape(idx.shape).ravel(),
+                             minlength=self.nfull)
+            if with_tangent:
+                n = idx.shape[1]
+                flat = (idx[:, :, None] * self.nfull + idx[:, None, :]).ravel()
+                K += np.bincount(flat, weights=ke.ravel(),
+                                 minlength=self.nfull ** 2).reshape(self.nfull, self.nfull)
+        return r, K
+
+    def residual(self, q, omega):
+        """Bᵀ [∂W/∂q − ∂T₀/∂q]: elastic forces (34)/(40) minus centrifugal forces (60)."""
+        q = np.asarray(q, dtype=float)
+        r, _ = self._elastic(q, False)
+        w2 = float(omega) ** 2
+        if w2 != 0.0:
+            r = r - w2 * self._load1                              # X-part: Ms⊗P q₀ − m⊗P p
+            if self.effects.spin_softening:                       # u-part: Ms⊗P (q − q₀)
+                r = r - w2 * (self._MsP1 @ (self.full_coordinates(q) - self.q0_full))
+        return r[self.free]
+
+    def tangent(self, q, omega):
+        """Bᵀ [∂²W/∂q² − M_s⊗Ω̃ᵀΩ̃] B, (62) (the last term only with spin softening)."""
+        _, K = self._elastic(np.asarray(q, dtype=float), True)
+        if self.effects.spin_softening and omega != 0.0:
+            K = K - float(omega) ** 2 * self._MsP1
+        K = K[np.ix_(self.free, self.free)]
+        return 0.5 * (K + K.T)
+
+    def mass_matrix(self, q=None):
+        """M̂ = Bᵀ M B, constant (56), (75)."""
+        return self._Mfull[np.ix_(self.free, self.free)]
+
+    def gyroscopic_matrix(self, omega, q=None):
+        """Ĉ = 2 Bᵀ (M_s ⊗ Ω̃) B (56), (76)."""
+        G = 2.0 * float(omega) * np.kron(self.Ms, self._A1)
+        return G[np.ix_(self.free, self.free)]
+
+    def _section_motion(self, phi, q=None):
+        """Fit the rigid motion of each section to u = S φ at the mass quadrature points.
+
+        u_x ≈ a + b y + c z,  (u_y, u_z) ≈ (v − θz, w + θy) (least squares, section-wise)."""
+        full = np.zeros(self.nfull, dtype=complex)
+        full[self.free] = phi
+        Ue = full.reshape(self.nslot, 3)[self.elem_slots]                 # (E, ns, 3)
+        nx, nsec = self._mass_points["shape"]
+        u = np.einsum("qk,ekd->eqd", self._S_mass, Ue).reshape(-1, nx, nsec, 3)
+        y = self._mass_points["y"].reshape(nx, nsec)[0]
+        z = self._mass_points["z"].reshape(nx, nsec)[0]
+        wa = self._mass_points["w_section"]
+        A, Ay, Az = wa.sum(), wa @ y, wa @ z
+        y, z = y - Ay / A, z - Az / A
+        Iyy, Izz, Iyz = wa @ (y * y), wa @ (z * z), wa @ (y * z)
+        mean = np.einsum("s,exsd->exd", wa, u) / A
+        ux, uy, uz = u[..., 0], u[..., 1], u[..., 2]
+        # axial fit: [A 0 0; 0 Iyy Iyz; 0 Iyz Izz] [a b c] = [∫u_x, ∫y u_x, ∫z u_x]
+        Mb = np.array([[Iyy, Iyz], [Iyz, Izz]])
+        rb = np.stack([np.einsum("s,exs->ex", wa * y, ux), np.einsum("s,exs->ex", wa * z, ux)], -1)
+        bc = np.linalg.solve(Mb, rb[..., None])[..., 0]
+        b, c = bc[..., 0], bc[..., 1]
+        # in-plane fit with centroidal coordinates: θ decouples from (v, w)
+        theta = (np.einsum("s,exs->ex", wa * y, uz) - np.einsum("s,exs->ex", wa * z, uy)) / (Iyy + Izz)
+        rho = self.density
+        dens = {
+            "axial": rho * A * np.abs(mean[..., 0]) ** 2,
+            "lag": rho * (A * np.abs(mean[..., 1]) ** 2 + Iyy * np.abs(b) ** 2),
+            "flap": rho * (A * np.abs(mean[..., 2]) ** 2 + Izz * np.abs(c) ** 2),
+            "torsion": rho * (Iyy + Izz) * np.abs(theta) ** 2,
+        }
+        wx = np.broadcast_to(self._mass_points["w_span"], mean.shape[:2]).ravel()
+        return wx, {k: v.ravel() for k, v in dens.items()}

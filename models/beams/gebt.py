@@ -1,0 +1,294 @@
+"""Geometrically exact beam (Sections 2–3 of Maqueda, Bauchau & Shabana 2007).
+
+Kinematics (7): r = x₀ + u(α₁) + R(α₁) ΔX, ΔX = (0, y, z); the section is rigid.
+Finite rotations by Wiener–Milenkovic parameters c = 4 tan(φ/4) n (Bauchau's choice):
+
+    c₀ = 2 − cᵀc/8,   R(c) = 1 + [2c₀ c̃ + 2 c̃c̃] / (4 − c₀)²
+
+exact for every rotation below 2π (no small-rotation shortcut), rational, so its
+derivatives carry no 0/0 at c = 0.
+
+Strains (16) in the material frame: Γ = Rᵀ(E₁ + u′) − E₁ (= [ē₁₁, 2ē₁₂, 2ē₁₃]) and the
+curvature κ with κ̃ = RᵀR′ (straight, untwisted reference: K = 0).
+Stored energy  Π = ½ ∫ [Γ; κ]ᵀ C* [Γ; κ] dα₁   with C* of (27) (section.py).
+
+Kinetic energy: with the centroid on the reference line (η* = 0 in (29)) and the
+rotating frame of base.py,
+
+    T = ½∫ m |u̇ + Ω×(x₀ − p + u)|² dα₁ + ½∫ (ω + Ω)ᵀ R I₀* Rᵀ (ω + Ω) dα₁,   ω̃ = ṘRᵀ
+
+whose parts are: mass (m, I₀* of (29) with rotary inertia), Coriolis (u̇·Ω×u and
+ωᵀ R I₀* Rᵀ Ω), centrifugal load (the X-part m(Ω×(x₀−p))·(Ω×u) + tr(P (R−1) J_A)) and
+spin softening (½m|Ω×u|² + ½tr(P (R−1) J_A (R−1)ᵀ)), P = Ω̃ᵀΩ̃, J_A = ∫ρΔXΔXᵀ dA.
+The split is exactly that of the 3D solid with u_3D = u + (R − 1)ΔX.
+
+Residual and tangent are the gradient and Hessian of Π − T₀ computed by jets (jet.py):
+the energy is written once.  Elements: Lagrange of order p (default 2) on equispaced
+nodes, u and c interpolated alike; the stored energy is integrated with p Gauss points
+(reduced: standard cure of shear locking for equal-order interpolation), inertia and
+centrifugal terms with p + 1.  Paper configuration: 72 DOFs = 12 free nodes × 6,
+i.e. 6 quadratic elements (`GEBT.paper_configuration()`).
+"""
+import numpy as np
+
+from . import jet
+from .base import BeamModel, gauss_legendre
+from .section import RectangularSection
+
+
+def lagrange_1d(order, x):
+    """Values and derivatives of equispaced Lagrange polynomials on [0, 1] at points x."""
+    nodes = np.linspace(0.0, 1.0, order + 1)
+    x = np.asarray(x, dtype=float)
+    N = np.ones((x.size, order + 1))
+    dN = np.zeros((x.size, order + 1))
+    for a in range(order + 1):
+        others = [b for b in range(order + 1) if b != a]
+        den = np.prod([nodes[a] - nodes[b] for b in others])
+        N[:, a] = np.prod([x - nodes[b] for b in others], axis=0) / den if others else 1.0
+        for c in others:
+            dN[:, a] += np.prod([x - nodes[b] for b in others if b != c], axis=0) / den \
+                if len(others) > 1 else 1.0 / den
+    return N, dN
+
+
+# -- Wiener–Milenkovic kinematics (generic: arrays or jets) --------------------
+def wm_rotation(c):
+    """R(c) = 1 + [2c₀ c̃ + 2 c̃c̃]/(4 − c₀)², c₀ = 2 − cᵀc/8."""
+    c0 = 2.0 - jet.dot(c, c) / 8.0
+    C = jet.skew(c)
+    CC = jet.matmul(C, C)
+    inv = 1.0 / ((4.0 - c0) * (4.0 - c0))
+    return [[(1.0 if i == j else 0.0) + (2.0 * c0 * C[i][j] + 2.0 * CC[i][j]) * inv
+             for j in range(3)] for i in range(3)]
+
+
+def wm_rotation_derivative(c, dc):
+    """Directional derivative R′ = dR(c)[dc] of wm_rotation (exact: quotient rule)."""
+    c0 = 2.0 - jet.dot(c, c) / 8.0
+    dc0 = -jet.dot(c, dc) / 4.0
+    C, dC = jet.skew(c), jet.skew(dc)
+    CC = jet.matmul(C, C)
+    dCC = jet.matmul(dC, C)
+    CdC = jet.matmul(C, dC)
+    d = 4.0 - c0
+    inv = 1.0 / (d * d)
+    dinv = 2.0 * dc0 * inv / d           # d/ds (4 − c₀)^(−2) = 2 c₀′ (4 − c₀)^(−3)
+    out = []
+    for i in range(3):
+        row = []
+        for j in range(3):
+            num = 2.0 * c0 * C[i][j] + 2.0 * CC[i][j]
+            dnum = 2.0 * dc0 * C[i][j] + 2.0 * c0 * dC[i][j] + 2.0 * (dCC[i][j] + CdC[i][j])
+            row.append(dnum * inv + num * dinv)
+        out.append(row)
+    return out
+
+
+def material_curvature(c, dc):
+    """κ with κ̃ = Rᵀ R′ (material frame), eq. (9)/(16)."""
+    R = wm_rotation(c)
+    return jet.axial(jet.matmul(jet.transpose(R), wm_rotation_derivative(c, dc)))
+
+
+def material_tangent(c):
+    """H(c) with ω* = H(c) ċ, ω̃* = RᵀṘ (columns: material curvature for unit rates)."""
+    cols = [material_curvature(c, [1.0 * (k == j) for k in range(3)]) for j in range(3)]
+    return [[cols[j][i] for j in range(3)] for i in range(3)]
+
+
+def _tangent_array(c):
+    """material_tangent evaluated on an array c (..., 3): returns (..., 3, 3)."""
+    H = material_tangent([c[..., 0], c[..., 1], c[..., 2]])
+    shape = c.shape[:-1]
+    return np.stack([np.stack([np.broadcast_to(H[i][j], shape) for j in range(3)], axis=-1)
+                     for i in range(3)], axis=-2)
+
+
+class GEBT(BeamModel):
+    """Geometrically exact (Simo–Reissner/Bauchau) beam, Wiener–Milenkovic rotations."""
+    name = "gebt"
+
+    @staticmethod
+    def paper_configuration():
+        """Options of the paper's 72-DOF model: 6 quadratic elements, 13 nodes, root clamped."""
+        return dict(elements=6, order=2)
+
+    def _setup(self, order=2, strain_points=None, inertia_points=None):
+        self.order = int(order)
+        if self.order < 1:
+            raise ValueError("order must be >= 1")
+        p = self.order
+        self.section = RectangularSection(self.width, self.thickness, self.density,
+                                          self.youngs_modulus, self.poisson_ratio)
+        self.C = self.section.stiffness_matrix()
+        self.m = self.section.mass_per_length()
+        self.I0 = self.section.inertia_tensor()
+        self.JA = self.section.second_moments_of_mass()
+        ne = self.elements
+        self.le = self.length / ne
+        self.nnode = ne * p + 1
+        self.s_nodes = np.linspace(0.0, self.length, self.nnode)
+        self.nloc = 6 * (p + 1)
+        nodes_e = np.arange(ne)[:, None] * p + np.arange(p + 1)[None, :]
+        self.dofs_e = (6 * nodes_e[:, :, None] + np.arange(6)[None, None, :]).reshape(ne, -1)
+        self.nfull = 6 * self.nnode
+        self.free = np.arange(6, self.nfull)   # root node clamped: u = 0, c = 0
+
+        def table(npts):
+            xi, w = gauss_legendre(npts)
+            N, dN = lagrange_1d(p, xi)
+            s = (np.arange(ne)[:, None] + xi[None, :]) * self.le       # (E, Q) span coordinate
+            return N, dN / self.le, w * self.le, s
+
+        self.Ns, self.dNs, self.ws, _ = table(strain_points or p)
+        self.Nm, self.dNm, self.wm, self.sm = table(inertia_points or p + 1)
+        # maps from element DOFs (a, i) to quadrature variables
+        Q = self.Ns.shape[0]
+        self.Bs = np.zeros((Q, 9, self.nloc))        # [u′, c, c′]
+        for a in range(p + 1):
+            for i in range(3):
+                self.Bs[:, i, 6 * a + i] = self.dNs[:, a]
+                self.Bs[:, 3 + i, 6 * a + 3 + i] = self.Ns[:, a]
+                self.Bs[:, 6 + i, 6 * a + 3 + i] = self.dNs[:, a]
+        Qm = self.Nm.shape[0]
+        self.Bm = np.zeros((Qm, 6, self.nloc))       # [u, c]
+        for a in range(p + 1):
+            for i in range(6):
+                self.Bm[:, i, 6 * a + i] = self.Nm[:, a]
+
+    @property
+    def ndofs(self):
+        return self.free.size
+
+    def reference_state(self):
+        return np.zeros(self.ndofs)
+
+    # -- assembly helpers ----------------------------------------------------
+    def _full(self, q):
+        x = np.zeros(self.nfull)
+        x[self.free] = q
+        return x
+
+    def _element_dofs(self, q):
+        return self._full(q)[self.dofs_e]                   # (E, nloc)
+
+    def _assemble_vector(self, re):
+        r = np.bincount(self.dofs_e.ravel(), weights=re.ravel(), minlength=self.nfull)
+        return r[self.free]
+
+    def _assemble_matrix(self, ke):
+        I = np.repeat(self.dofs_e[:, :, None], self.nloc, axis=2)
+        J = np.repeat(self.dofs_e[:, None, :], self.nloc, axis=1)
+        K = np.bincount((I * self.nfull + J).ravel(), weights=ke.ravel(),
+                        minlength=self.nfull * self.nfull).reshape(self.nfull, self.nfull)
+        return K[np.ix_(self.free, self.free)]
+
+    # -- energies ------------------------------------------------------------
+    def strain_energy_density(self, up, c, cp):
+        """½ [Γ; κ]ᵀ C* [Γ; κ] with Γ = Rᵀ(E₁ + u′) − E₁, κ̃ = RᵀR′, eqs. (16), (27)."""
+        R = wm_rotation(c)
+        RT = jet.transpose(R)
+        e1 = jet.matvec(RT, [1.0 + up[0], up[1], up[2]])
+        strain = [e1[0] - 1.0, e1[1], e1[2]] + material_curvature(c, cp)
+        W = 0.0
+        for i in range(6):
+            for j in range(6):
+                if self.C[i, j] != 0.0:
+                    W = W + 0.5 * self.C[i, j] * strain[i] * strain[j]
+        return W
+
+    def centrifugal_energy_density(self, u, c, s, omega):
+        """T₀ per unit length: the velocity-free part of T (X-part, plus spin softening if on)."""
+        Om = omega * self.omega_axis
+        P = np.dot(Om, Om) * np.eye(3) - np.outer(Om, Om)     # Ω̃ᵀΩ̃
+        X = [s - self.axis_point[0], -self.axis_point[1] + 0.0 * s, -self.axis_point[2] + 0.0 * s]
+        R = wm_rotation(c)
+        Rm1 = [[R[i][j] - (1.0 if i == j else 0.0) for j in range(3)] for i in range(3)]
+        OxX = jet.cross(list(Om), X)
+        Oxu = jet.cross(list(Om), u)
+        T = self.m * jet.dot(OxX, Oxu)                                  # load, translation
+        T = T + sum(P[i, j] * Rm1[j][k] * self.JA[k, i]
+                    for i in range(3) for j in range(3) for k in range(3)
+                    if P[i, j] != 0.0 and self.JA[k, i] != 0.0)         # load, section rotation
+        if self.effects.spin_softening:
+            T = T + 0.5 * self.m * jet.dot(Oxu, Oxu)
+            T = T + 0.5 * sum(P[i, j] * Rm1[j][k] * self.JA[k, k] * Rm1[i][k]
+                              for i in range(3) for j in range(3) for k in range(3)
+                              if P[i, j] != 0.0 and self.JA[k, k] != 0.0)
+        return T
+
+    def _potential_jets(self, q, omega):
+        """Element gradient and Hessian of Π − T₀ (E, nloc), (E, nloc, nloc)."""
+        xe = self._element_dofs(q)
+        zs = np.einsum("qvn,en->eqv", self.Bs, xe)
+        v = jet.variables(zs)
+        W = self.strain_energy_density(v[0:3], v[3:6], v[6:9])
+        re = np.einsum("eqv,qvn,q->en", W.g, self.Bs, self.ws)
+        ke = np.einsum("eqvw,qvn,qwm,q->enm", W.h, self.Bs, self.Bs, self.ws)
+        if omega != 0.0:
+            zm = np.einsum("qvn,en->eqv", self.Bm, xe)
+            v = jet.variables(zm)
+            T0 = self.centrifugal_energy_density(v[0:3], v[3:6], self.sm, omega)
+            re = re - np.einsum("eqv,qvn,q->en", T0.g, self.Bm, self.wm)
+            ke = ke - np.einsum("eqvw,qvn,qwm,q->enm", T0.h, self.Bm, self.Bm, self.wm)
+        return re, ke
+
+    def residual(self, q, omega):
+        re, _ = self._potential_jets(np.asarray(q, dtype=float), float(omega))
+        return self._assemble_vector(re)
+
+    def tangent(self, q, omega):
+        _, ke = self._potential_jets(np.asarray(q, dtype=float), float(omega))
+        return self._assemble_matrix(0.5 * (ke + np.swapaxes(ke, 1, 2)))
+
+    def mass_matrix(self, q=None):
+        """M = ∂²T/∂q̇²: m NᵀN for u, Nᵀ Hᵀ I₀* H N for c (rotary inertia, (29))."""
+        q = self.reference_state() if q is None else np.asarray(q, dtype=float)
+        zm = np.einsum("qvn,en->eqv", self.Bm, self._element_dofs(q))
+        H = _tangent_array(zm[..., 3:6])                                # (E, Q, 3, 3)
+        Mc = np.einsum("eqki,kl,eqlj->eqij", H, self.I0, H)
+        Mq = np.zeros(zm.shape[:2] + (6, 6))
+        Mq[..., :3, :3] = self.m * np.eye(3)
+        Mq[..., 3:, 3:] = Mc
+        me = np.einsum("eqvw,qvn,qwm,q->enm", Mq, self.Bm, self.Bm, self.wm)
+        return self._assemble_matrix(me)
+
+    def gyroscopic_matrix(self, omega, q=None):
+        """G = B − Bᵀ with B = ∂g/∂q, g = ∂T/∂q̇ at q̇ = 0 = Nᵀ[mΩ̃(x₀ − p + u); HᵀI₀*RᵀΩ]."""
+        q = self.reference_state() if q is None else np.asarray(q, dtype=float)
+        Om = float(omega) * self.omega_axis
+        zm = np.einsum("qvn,en->eqv", self.Bm, self._element_dofs(q))
+        c = jet.variables(zm[..., 3:6])
+        R, H = wm_rotation(c), material_tangent(c)
+        RtO = jet.matvec(jet.transpose(R), list(Om))
+        IRtO = [sum(self.I0[i, j] * RtO[j] for j in range(3)) for i in range(3)]
+        g = jet.matvec(jet.transpose(H), IRtO)                          # (E, Q) jets in c
+        dg = np.stack([jet.gradient(gi, 3, zm.shape[:2]) for gi in g], axis=-2)  # (E,Q,3,3)
+        Bq = np.zeros(zm.shape[:2] + (6, 6))
+        Bq[..., :3, :3] = self.m * np.array([[0, -Om[2], Om[1]], [Om[2], 0, -Om[0]],
+                                             [-Om[1], Om[0], 0]])
+        Bq[..., 3:, 3:] = dg
+        be = np.einsum("eqvw,qvn,qwm,q->enm", Bq, self.Bm, self.Bm, self.wm)
+        B = self._assemble_matrix(be)
+        return B - B.T
+
+    def _section_motion(self, phi, q=None):
+        q = self.reference_state() if q is None else np.asarray(q, dtype=float)
+        full = np.zeros(self.nfull, dtype=complex)
+        full[self.free] = phi
+        zm = np.einsum("qvn,en->eqv", self.Bm, full[self.dofs_e])        # (E, Q, 6) complex
+        zs = np.einsum("qvn,en->eqv", self.Bm, self._element_dofs(q))
+        H = _tangent_array(zs[..., 3:6])
+        du = zm[..., :3]
+        dpsi = np.einsum("eqij,eqj->eqi", H, zm[..., 3:])               # material rotation increment
+        sec = self.section
+        rho, m = self.density, self.m
+        dens = {
+            "axial": m * np.abs(du[..., 0]) ** 2,
+            "lag": m * np.abs(du[..., 1]) ** 2 + rho * sec.I_lag * np.abs(dpsi[..., 2]) ** 2,
+            "flap": m * np.abs(du[..., 2]) ** 2 + rho * sec.I_flap * np.abs(dpsi[..., 1]) ** 2,
+            "torsion": rho * sec.I_polar * np.abs(dpsi[..., 0]) ** 2,
+        }
+        w = np.broadcast_to(self.wm, zm.shape[:2]).ravel()
+        return w, {k: v.ravel() for k, v in dens.items()}

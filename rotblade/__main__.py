@@ -1,0 +1,5 @@
+import sys
+
+from rotblade.cli import main
+
+sys.exit(main())

@@ -1,0 +1,115 @@
+"""rotblade's command line.
+
+    rotblade run [SCENE] [--out DIR] [--quiet] [PETSc/SLEPc options]
+
+Tokens with a single leading dash (-pep_type linear, -eps_view,
+-equilibrium_snes_monitor) are PETSc/SLEPc options; they override rotblade's
+defaults.  Exit status: 0 all speeds solved, 1 some speed failed (the others are
+written), 2 bad input (nothing written).
+"""
+import argparse
+import sys
+import time
+from pathlib import Path
+
+
+def split_petsc_options(argv):
+    """Separate PETSc options (-name [value]) from rotblade's own arguments (--name, positionals)."""
+    own, petsc = [], []
+    i = 0
+    while i < len(argv):
+        tok = argv[i]
+        if tok.startswith("-") and not tok.startswith("--") and tok not in ("-h",) and len(tok) > 1 \
+                and not _is_number(tok):
+            petsc.append(tok)
+            if i + 1 < len(argv) and (not argv[i + 1].startswith("-") or _is_number(argv[i + 1])):
+                petsc.append(argv[i + 1])
+                i += 1
+        else:
+            own.append(tok)
+        i += 1
+    return own, petsc
+
+
+def _is_number(tok):
+    try:
+        float(tok)
+        return True
+    except ValueError:
+        return False
+
+
+def _parser():
+    p = argparse.ArgumentParser(prog="rotblade", description="Natural frequencies of rotating blades.")
+    sub = p.add_subparsers(dest="command", required=True)
+    run = sub.add_parser("run", help="run a scene (default: scenes/maqueda2007.toml)")
+    run.add_argument("scene", nargs="?", help="TOML scene file")
+    run.add_argument("--out", help="output directory (default: the scene's [output] directory)")
+    run.add_argument("--quiet", action="store_true", help="no progress, no table")
+    return p
+
+
+def main(argv=None):
+    argv = list(sys.argv[1:] if argv is None else argv)
+    own, petsc_args = split_petsc_options(argv)
+    args = _parser().parse_args(own)
+    if args.command == "run":
+        return run(args, petsc_args)
+    return 2
+
+
+def _error(msg):
+    print(f"rotblade: {msg}", file=sys.stderr)
+
+
+def run(args, petsc_args):
+    from rotblade import scene as scenes
+    try:
+        scene = scenes.load(args.scene or scenes.default_scene_path())
+    except scenes.SceneError as e:
+        _error(str(e))
+        return 2
+
+    # PETSc enters only now: bad input never pays for MPI/PETSc start-up
+    from mpi4py import MPI
+    from rotblade import compat, report
+    from rotblade.solvers.options import command_line_options, user_options
+    with command_line_options(petsc_args):
+        return _run_scene(scene, args, MPI.COMM_WORLD, compat, report, user_options())
+
+
+def _run_scene(scene, args, comm, compat, report, petsc_options):
+    from rotblade.study import Study
+    rank0 = comm.rank == 0
+    out = Path(args.out or scene.output_directory)
+    t_start = time.perf_counter()
+    extra = {"versions": compat.versions(), "mpi_size": comm.size,
+             "petsc_options": petsc_options, "command_line": sys.argv}
+
+    def progress(index, total, model, omega, elapsed):
+        if rank0 and not args.quiet and sys.stderr.isatty():
+            eta = elapsed / (index - 1) * (total - index + 1) if index > 1 else float("nan")
+            print(f"\rspeed {index}/{total}  {model}  Ω = {omega:.4g} rad/s  elapsed {elapsed:.1f} s"
+                  f"  remaining ~{eta:.0f} s   ", end="", file=sys.stderr, flush=True)
+
+    def write(study):
+        if rank0:
+            extra["wall_seconds"] = time.perf_counter() - t_start
+            report.write_results(study, out, extra)
+
+    study = Study(scene, comm, on_progress=progress, on_speed_done=write)
+    study.run()
+    write(study)
+    if rank0:
+        if not args.quiet:
+            if sys.stderr.isatty():
+                print(file=sys.stderr)
+            report.print_table(study, sys.stdout)
+            print(f"\nwrote {out / 'frequencies.csv'} and {out / 'results.json'}")
+        for f in study.failures:
+            _error(f"{f.model} at Ω = {f.omega:.6g} rad/s failed: {f.error}")
+    return 1 if study.failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

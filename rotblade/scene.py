@@ -1,0 +1,225 @@
+"""TOML scene files: what to simulate, validated before anything is computed.
+
+A scene has the sections [blade], [material], [rotation], [effects], [output]
+and one or more [[model]] tables (see scenes/maqueda2007.toml).  Every key is
+checked for spelling (the nearest valid key is suggested), type and physical
+range; the first problem raises SceneError, whose one-line message names the
+key, the value and what is allowed.  The CLI turns it into exit status 2 and
+writes nothing.
+"""
+from dataclasses import dataclass, field
+import difflib
+import math
+import tomllib
+from pathlib import Path
+
+from rotblade.models.spec import Blade, Effects, Material, Rotation
+
+
+class SceneError(ValueError):
+    """A scene that cannot be simulated; the message is one line."""
+
+
+# -- value checkers: each returns the cleaned value or raises SceneError ------------------
+def _where(section, key):
+    return f"[{section}] {key}" if key else f"[{section}]"
+
+
+def _fail(section, key, value, allowed):
+    raise SceneError(f"{_where(section, key)} = {value!r}: {allowed}")
+
+
+def _number(section, key, value):
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        _fail(section, key, value, "must be a number")
+    if not math.isfinite(value):
+        _fail(section, key, value, "must be a finite number")
+    return float(value)
+
+
+def positive(section, key, value):
+    v = _number(section, key, value)
+    if v <= 0:
+        _fail(section, key, value, "must be > 0")
+    return v
+
+
+def poisson_ratio(section, key, value):
+    v = _number(section, key, value)
+    if not -1.0 < v < 0.5:
+        _fail(section, key, value, "must be in (-1, 0.5)")
+    return v
+
+
+def finite(section, key, value):
+    return _number(section, key, value)
+
+
+def boolean(section, key, value):
+    if not isinstance(value, bool):
+        _fail(section, key, value, "must be true or false")
+    return value
+
+
+def vector3(section, key, value, nonzero=False):
+    if (not isinstance(value, list) or len(value) != 3
+            or any(isinstance(c, bool) or not isinstance(c, (int, float)) for c in value)):
+        _fail(section, key, value, "must be a list of 3 numbers")
+    v = [float(c) for c in value]
+    if not all(math.isfinite(c) for c in v):
+        _fail(section, key, value, "must be a list of 3 finite numbers")
+    if nonzero and math.fsum(c * c for c in v) == 0.0:
+        _fail(section, key, value, "must be a non-zero vector")
+    return tuple(v)
+
+
+def direction(section, key, value):
+    return vector3(section, key, value, nonzero=True)
+
+
+def speed_list(section, key, value):
+    if not isinstance(value, list) or not value:
+        _fail(section, key, value, "must be a non-empty list of finite numbers")
+    return tuple(finite(section, key, v) for v in value)
+
+
+def integer(minimum):
+    def check(section, key, value):
+        if isinstance(value, bool) or not isinstance(value, int):
+            _fail(section, key, value, f"must be an integer >= {minimum}")
+        if value < minimum:
+            _fail(section, key, value, f"must be an integer >= {minimum}")
+        return value
+    return check
+
+
+def text(section, key, value):
+    if not isinstance(value, str) or not value.strip():
+        _fail(section, key, value, "must be a non-empty string")
+    return value
+
+
+# -- the schema -------------------------------------------------------------------------
+SECTIONS = {
+    "blade": {"length": positive, "width": positive, "thickness": positive,
+              "root": vector3, "span_direction": direction, "width_direction": direction},
+    "material": {"density": positive, "youngs_modulus": positive, "poisson_ratio": poisson_ratio},
+    "rotation": {"axis": direction, "point": vector3, "reference_speed": positive,
+                 "speeds": speed_list, "speed_fractions": speed_list},
+    "effects": {f: boolean for f in Effects.__dataclass_fields__},
+    "output": {"directory": text, "modes": integer(1)},
+}
+REQUIRED = {
+    "blade": ("length", "width", "thickness"),
+    "material": ("density", "youngs_modulus", "poisson_ratio"),
+    "rotation": (),
+}
+TOP_LEVEL = ("title", "blade", "material", "rotation", "effects", "output", "model")
+
+
+def _check_keys(section, table, allowed):
+    for key in table:
+        if key not in allowed:
+            near = difflib.get_close_matches(key, list(allowed), n=1)
+            hint = f"; did you mean '{near[0]}'?" if near else f"; allowed: {', '.join(sorted(allowed))}"
+            raise SceneError(f"{_where(section, key)}: unknown key{hint}")
+
+
+def _section(raw, name):
+    table = raw.get(name, {})
+    if not isinstance(table, dict):
+        raise SceneError(f"[{name}] must be a table, got {table!r}")
+    schema = SECTIONS[name]
+    _check_keys(name, table, schema)
+    for key in REQUIRED.get(name, ()):
+        if key not in table:
+            raise SceneError(f"{_where(name, key)}: missing (required in [{name}])")
+    return {k: schema[k](name, k, v) for k, v in table.items()}
+
+
+@dataclass(frozen=True)
+class ModelSpec:
+    name: str
+    type: str
+    options: dict = field(default_factory=dict)
+
+
+@dataclass
+class Scene:
+    title: str
+    blade: Blade
+    material: Material
+    rotation: Rotation
+    effects: Effects
+    models: list
+    output_directory: str = "out"
+    modes: int = 6
+    source: dict = field(default_factory=dict)
+    path: str = ""
+
+
+def parse(raw, path=""):
+    """Validate a scene given as a dict (the parsed TOML) and build a Scene."""
+    from rotblade.registry import MODEL_TYPES
+
+    _check_keys("scene", raw, TOP_LEVEL)
+    blade = Blade(**_section(raw, "blade"))
+    material = Material(**_section(raw, "material"))
+    rot = _section(raw, "rotation")
+    if "speeds" in rot and "speed_fractions" in rot:
+        raise SceneError("[rotation] speeds and speed_fractions: give one of them, not both")
+    if "speed_fractions" in rot and "reference_speed" not in rot:
+        raise SceneError("[rotation] speed_fractions: needs reference_speed (rad/s) to scale them")
+    ref = rot.get("reference_speed", 1.0)
+    speeds = rot.get("speeds") or tuple(f * ref for f in rot.get("speed_fractions", (0.0,)))
+    rotation = Rotation(axis=rot.get("axis", (0.0, 0.0, 1.0)), point=rot.get("point", (0.0, 0.0, 0.0)),
+                        speeds=speeds, reference_speed=ref)
+    effects = Effects(**_section(raw, "effects"))
+    output = _section(raw, "output")
+
+    models_raw = raw.get("model")
+    if not models_raw:
+        raise SceneError("[[model]]: missing; a scene needs at least one model, "
+                         f"types: {', '.join(MODEL_TYPES)}")
+    if not isinstance(models_raw, list) or not all(isinstance(m, dict) for m in models_raw):
+        raise SceneError(f"[[model]] = {models_raw!r}: must be an array of tables")
+    models, names = [], set()
+    for i, m in enumerate(models_raw):
+        where = f"model.{i}"
+        mtype = m.get("type")
+        if mtype not in MODEL_TYPES:
+            near = difflib.get_close_matches(str(mtype), list(MODEL_TYPES), n=1)
+            hint = f"; did you mean '{near[0]}'?" if near else ""
+            raise SceneError(f"[{where}] type = {mtype!r}: unknown model type, allowed: "
+                             f"{', '.join(MODEL_TYPES)}{hint}")
+        schema = dict(MODEL_TYPES[mtype].options)
+        _check_keys(where, m, {"name": text, "type": text, **schema})
+        name = text(where, "name", m.get("name", mtype))
+        if name in names:
+            raise SceneError(f"[{where}] name = {name!r}: duplicate model name; names must be unique")
+        names.add(name)
+        opts = {k: schema[k](where, k, v) for k, v in m.items() if k not in ("name", "type")}
+        models.append(ModelSpec(name, mtype, opts))
+    return Scene(title=str(raw.get("title", Path(path).stem if path else "scene")), blade=blade,
+                 material=material, rotation=rotation, effects=effects, models=models,
+                 output_directory=output.get("directory", "out"), modes=output.get("modes", 6),
+                 source=raw, path=str(path))
+
+
+def load(path):
+    """Read and validate a TOML scene file."""
+    p = Path(path)
+    try:
+        text_ = p.read_text()
+    except OSError as e:
+        raise SceneError(f"scene file {str(p)!r}: cannot be read ({e.strerror})") from None
+    try:
+        raw = tomllib.loads(text_)
+    except tomllib.TOMLDecodeError as e:
+        raise SceneError(f"scene file {str(p)!r}: not valid TOML ({e})") from None
+    return parse(raw, path=str(p))
+
+
+def default_scene_path():
+    """scenes/maqueda2007.toml of the checkout: the paper's blade and speeds."""
+    return Path(__file__).resolve().parent.parent / "scenes" / "maqueda2007.toml"

@@ -1,0 +1,111 @@
+"""Run a scene: for every model and speed, equilibrium → operators → modes → labels.
+
+A speed whose equilibrium or eigen solve fails is recorded with its reason and
+the study goes on with the next speed from the last good state; results are
+handed to a writer after every speed, so nothing computed is lost.
+"""
+from dataclasses import dataclass, field
+import time
+import traceback
+
+from petsc4py import PETSc
+
+from rotblade import registry
+from rotblade.solvers.eigen import EigenSolveError, solve_modes
+from rotblade.solvers.equilibrium import EquilibriumError, EquilibriumSolver, solve_linear
+
+
+@dataclass
+class SpeedResult:
+    model: str
+    omega: float
+    modes: list = field(default_factory=list)      # dicts, one per mode
+    equilibrium: dict = None
+    solver: dict = None
+    seconds: dict = field(default_factory=dict)
+    error: str = None
+
+
+@dataclass
+class ModelRun:
+    name: str
+    type: str
+    ndofs: int
+    options: dict
+    setup_seconds: float
+    speeds: list = field(default_factory=list)
+
+
+class Study:
+    def __init__(self, scene, comm, on_progress=None, on_speed_done=None):
+        self.scene, self.comm = scene, comm
+        self.on_progress = on_progress or (lambda **kw: None)
+        self.on_speed_done = on_speed_done or (lambda study: None)
+        self.runs = []
+
+    @property
+    def failures(self):
+        return [s for r in self.runs for s in r.speeds if s.error]
+
+    def run(self):
+        scene = self.scene
+        n_total = len(scene.models) * len(scene.rotation.speeds)
+        done, t_start = 0, time.perf_counter()
+        for spec in scene.models:
+            t0 = time.perf_counter()
+            model = registry.build(spec, scene, self.comm)
+            run = ModelRun(spec.name, spec.type, model.ndofs, dict(spec.options), time.perf_counter() - t0)
+            self.runs.append(run)
+            good_state, good_omega = None, None
+            for omega in scene.rotation.speeds:
+                self.on_progress(index=done + 1, total=n_total, model=spec.name, omega=omega,
+                                 elapsed=time.perf_counter() - t_start)
+                result = SpeedResult(spec.name, omega)
+                try:
+                    self._solve_speed(model, omega, good_omega, result)
+                    good_state, good_omega = model.save_state(), omega
+                except (EquilibriumError, EigenSolveError, PETSc.Error, ArithmeticError,
+                        RuntimeError, ValueError) as e:
+                    result.error = f"{type(e).__name__}: {e}".splitlines()[0]
+                    if isinstance(e, PETSc.Error):
+                        result.error += " | " + traceback.format_exc().strip().splitlines()[-1]
+                    model.restore_state(good_state)
+                run.speeds.append(result)
+                done += 1
+                self.on_speed_done(self)
+        return self
+
+    def _solve_speed(self, model, omega, previous_omega, result):
+        effects = self.scene.effects
+        t0 = time.perf_counter()
+        if effects.needs_equilibrium(omega):
+            if hasattr(model, "solve_equilibrium"):           # numpy models own their Newton
+                eq = model.solve_equilibrium(omega)
+            elif effects.geometric_nonlinearity:
+                if not hasattr(model, "_equilibrium_solver"):
+                    model._equilibrium_solver = EquilibriumSolver(model, self.comm)
+                eq = model._equilibrium_solver.solve(omega, previous_omega)
+            else:
+                eq = solve_linear(model, self.comm, omega)
+            result.equilibrium = dict(vars(eq))
+        else:
+            model.reset()                 # Ω = 0 or no prestress asked for: the undeformed state
+        t1 = time.perf_counter()
+        K, G, M = model.operators(omega)
+        t2 = time.perf_counter()
+        modeset = solve_modes(K, M, G, nmodes=self.scene.modes)
+        t3 = time.perf_counter()
+        result.solver = {"type": modeset.solver, "iterations": modeset.iterations,
+                         "nconv": modeset.nconv, "options": modeset.options}
+        for i, mode in enumerate(modeset.modes, start=1):
+            shares = model.modal_energy_shares(mode.vector)
+            family = max(shares, key=shares.get)
+            result.modes.append({
+                "mode": i, "label": family, "label_share": shares[family], "energy_shares": shares,
+                "frequency_rad_s": mode.frequency_rad_s, "frequency_hz": mode.frequency_hz,
+                "backward_error": mode.backward_error, "real_part": mode.real_part,
+                "flagged": mode.flagged,
+            })
+        t4 = time.perf_counter()
+        result.seconds = {"equilibrium": t1 - t0, "operators": t2 - t1, "eigen": t3 - t2,
+                          "labels": t4 - t3, "total": t4 - t0}

@@ -1,0 +1,154 @@
+"""The 3D continuum reference against the paper, analytic limits and its own invariants.
+
+Reference values: Maqueda, Bauchau & Shabana (2007), Tables 2-4, geometrically exact
+beam (GEBT) column, which neglects the Poisson effect (the cross-section is rigid),
+so the solid is compared with ν = 0.
+"""
+import numpy as np
+import pytest
+
+from conftest import OMEGA0, flap_lag, paper_scene, run_study
+
+FRACTIONS = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]
+# Tables 2, 3, 4: GEBT column [rad/s]
+GEBT_FLAP1 = [2.64, 3.95, 6.37, 9.00, 11.67, 14.35, 17.04, 19.74, 22.44, 25.13, 27.83]
+GEBT_FLAP2 = [16.55, 17.92, 21.52, 26.42, 32.01, 37.96, 44.12, 50.40, 56.76, 63.17, 69.62]
+GEBT_LAG1 = [26.34, 26.41, 26.49, 26.61, 26.79, 27.02, 27.29, 27.60, 27.94, 28.32, 28.72]
+
+
+@pytest.fixture(scope="module")
+def paper_nu0():
+    study = run_study(paper_scene(effects={"poisson": False},
+                                  rotation={"speed_fractions": FRACTIONS}))
+    assert not study.failures
+    return study
+
+
+def test_paper_tables_2_to_4_gebt_column_nu0(paper_nu0):
+    """First flap, second flap, first lag within 0.5 % of the GEBT column at all 11 speeds."""
+    speeds = paper_nu0.runs[0].speeds
+    for s, f1, f2, l1 in zip(speeds, GEBT_FLAP1, GEBT_FLAP2, GEBT_LAG1):
+        computed = flap_lag(s.modes)
+        for c, ref, what in zip(computed, (f1, f2, l1), ("flap 1", "flap 2", "lag 1")):
+            assert abs(c / ref - 1) < 5e-3, f"{what} at Ω = {s.omega:.4g}: {c:.4f} vs GEBT {ref}"
+
+
+def test_every_mode_carries_small_backward_error_and_no_real_part(paper_nu0):
+    for s in paper_nu0.runs[0].speeds:
+        assert len(s.modes) == 6
+        for m in s.modes:
+            assert m["backward_error"] < 1e-9
+            assert not m["flagged"] and abs(m["real_part"]) < 1e-8 * m["frequency_rad_s"]
+
+
+def test_solver_type_follows_speed(paper_nu0):
+    """Ω = 0: EPS and no equilibrium solve; Ω > 0 with Coriolis: PEP after a Newton solve."""
+    speeds = paper_nu0.runs[0].speeds
+    assert speeds[0].solver["type"] == "EPS" and speeds[0].equilibrium is None
+    for s in speeds[1:]:
+        assert s.solver["type"] == "PEP" and s.equilibrium["converged"]
+
+
+def test_centrifugal_stiffening_trend(paper_nu0):
+    """Flap 1 grows ~10× from 0 to ω0 and tends to the spinning-string limit ω/Ω → 1 from above."""
+    s = paper_nu0.runs[0].speeds
+    f0, fw = flap_lag(s[0].modes)[0], flap_lag(s[-1].modes)[0]
+    assert 9 < fw / f0 < 11
+    assert 1.0 < fw / OMEGA0 < 1.05
+
+
+def _solid(raw, **options):
+    from mpi4py import MPI
+    from rotblade.models.solid3d import Solid3D
+    from rotblade.scene import parse
+    sc = parse(raw)
+    opts = dict(sc.models[0].options, **options)
+    return sc, Solid3D(sc.blade, sc.material, sc.rotation, sc.effects, comm=MPI.COMM_WORLD, **opts)
+
+
+def test_equilibrium_matches_rotating_bar():
+    """ν = 0, zero hub: u(x) = ρΩ²/(2E)(xL² − x³/3), σ_xx(L/2) = ρΩ²(L² − x²)/2 (analytic rotating bar)."""
+    from mpi4py import MPI
+    from rotblade import compat
+    from rotblade.solvers.equilibrium import EquilibriumSolver
+    sc, m = _solid(paper_scene(effects={"poisson": False}))
+    rho, E, L = sc.material.density, sc.material.youngs_modulus, sc.blade.length
+    res = EquilibriumSolver(m, MPI.COMM_WORLD).solve(OMEGA0)
+    assert res.converged and res.residual_norm <= 1e-9 * res.load_norm
+    X = compat.owned_dof_coordinates(m.V)
+    U = m.x.getArray(readonly=True).reshape(-1, 3)
+    X, U = np.concatenate(MPI.COMM_WORLD.allgather(X)), np.concatenate(MPI.COMM_WORLD.allgather(U))
+    centre = (np.abs(X[:, 1]) < 1e-12) & (np.abs(X[:, 2]) < 1e-12)
+    x, ux = X[centre, 0], U[centre, 0]
+    order = np.argsort(x)
+    x, ux = x[order], ux[order]
+    exact = rho * OMEGA0 ** 2 / (2 * E) * (x * L ** 2 - x ** 3 / 3)
+    inner = x > 0.05 * L
+    assert np.max(np.abs(ux[inner] / exact[inner] - 1)) < 0.01
+    # axial stress at mid-span from the nodal field: the Q2 element right of L/2 is quadratic in x
+    i = np.searchsorted(x, L / 2 - 1e-9)
+    xs, us = x[i:i + 3], ux[i:i + 3]
+    dudx = np.polyval(np.polyder(np.polyfit(xs - xs[0], us, 2)), 0.0)
+    sigma_exact = rho * OMEGA0 ** 2 * (L ** 2 - (L / 2) ** 2) / 2
+    assert abs(E * dudx / sigma_exact - 1) < 0.01
+
+
+def test_spin_about_own_axis_splits_into_omega1_plus_minus_Omega():
+    """Square slender cantilever spinning about its span at Ω = 0.3 ω1: in the rotating frame the
+    first bending pair sits at ω1 − Ω and ω1 + Ω (rotor in the rotating frame, isotropic section)."""
+    base = paper_scene(blade={"length": 1.0, "width": 0.02, "thickness": 0.02},
+                       rotation={"axis": [1.0, 0.0, 0.0], "reference_speed": 1.0, "speed_fractions": [0.0]},
+                       model=[{"name": "s", "type": "solid3d", "degree": 2, "resolution": [30, 2, 2]}],
+                       output={"modes": 4})
+    s0 = run_study(base).runs[0].speeds[0]
+    w1 = s0.modes[0]["frequency_rad_s"]
+    assert abs(s0.modes[1]["frequency_rad_s"] / w1 - 1) < 1e-6       # degenerate pair at rest
+    Omega = 0.3 * w1
+    spun = run_study(paper_scene(**dict(base, rotation={"axis": [1.0, 0.0, 0.0], "speeds": [Omega]})))
+    s = spun.runs[0].speeds[0]
+    assert not spun.failures and s.solver["type"] == "PEP"
+    low, high = s.modes[0]["frequency_rad_s"], s.modes[1]["frequency_rad_s"]
+    assert abs(low / (w1 - Omega) - 1) < 0.01, (low, w1 - Omega)
+    assert abs(high / (w1 + Omega) - 1) < 0.01, (high, w1 + Omega)
+
+
+def test_omega_to_zero_with_coriolis_reproduces_rest():
+    """Ω = 1e-6 ω0 with Coriolis on: the Ω = 0 frequencies to 1e-5, and the PEP does not stall."""
+    st = run_study(paper_scene(rotation={"speed_fractions": [0.0, 1e-6]}))
+    assert not st.failures
+    rest, tiny = st.runs[0].speeds
+    assert rest.solver["type"] == "EPS" and tiny.solver["type"] == "PEP"
+    assert tiny.solver["iterations"] <= 5
+    for a, b in zip(rest.modes, tiny.modes):
+        assert abs(b["frequency_rad_s"] / a["frequency_rad_s"] - 1) < 1e-5
+        assert a["label"] == b["label"]
+
+
+def test_no_coriolis_builds_no_gyroscopic_term_and_uses_eps():
+    """Effects without Coriolis: no gyroscopic form compiled or assembled, EPS used; the same
+    frequencies as the full PEP with the Coriolis coefficient set to zero."""
+    from mpi4py import MPI
+    from rotblade.solvers.equilibrium import EquilibriumSolver
+    from rotblade.solvers.eigen import solve_modes
+    freqs = {}
+    for label, raw, opts in (
+            ("eps", paper_scene(effects={"coriolis": False}), {}),
+            ("pep0", paper_scene(), {"coriolis_factor": 0.0})):
+        sc, m = _solid(raw, **opts)
+        EquilibriumSolver(m, MPI.COMM_WORLD).solve(OMEGA0)
+        K, G, M = m.operators(OMEGA0)
+        ms = solve_modes(K, M, G, nmodes=6)
+        freqs[label] = [mo.frequency_rad_s for mo in ms.modes]
+        if label == "eps":
+            assert G is None and ms.solver == "EPS"
+            assert "gyroscopic" not in m.compiled and "gyroscopic" not in m.assembled
+        else:
+            assert G is not None and ms.solver == "PEP" and G.norm() == 0.0
+    np.testing.assert_allclose(freqs["pep0"], freqs["eps"], rtol=1e-8)
+
+
+def test_omega_zero_needs_no_equilibrium_and_no_rotating_terms():
+    sc, m = _solid(paper_scene(rotation={"speed_fractions": [0.0]}))
+    st = run_study(paper_scene(rotation={"speed_fractions": [0.0]}))
+    s = st.runs[0].speeds[0]
+    assert s.equilibrium is None and s.solver["type"] == "EPS"
