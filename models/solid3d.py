@@ -173,6 +173,19 @@ class Solid3D:
         G = self._matrix("gyroscopic", 0.0) if self.effects.needs_gyroscopic(omega) else None
         return K, G, M
 
+    def stiffness_quadratic(self, vec):
+        """vᵀKv as ∫ (second variation of the potential)(v, v) dV: an integral of the local energy
+        density of v, free of the cancellation in Σ K_ij v_i v_j (see solvers.eigen.rayleigh_refine)."""
+        if "stiffness_quadratic" not in self._forms:
+            self._phi = compat.function(self.V, "phi")
+            du, dw = self._ufl["tangent"].arguments()
+            self._ufl["stiffness_quadratic"] = ufl.replace(self._ufl["tangent"], {du: self._phi, dw: self._phi})
+        a = self.form("stiffness_quadratic")
+        vec.copy(compat.petsc_vec(self._phi))
+        compat.scatter_forward(self._phi)
+        self._count("stiffness_quadratic")
+        return self.comm.allreduce(compat.assemble_scalar(a), op=MPI.SUM)
+
     # -- naming modes ---------------------------------------------------------------------
     def _labelling_data(self):
         if not hasattr(self, "_label_data"):

@@ -110,6 +110,11 @@ def assemble_residual(b, L, bcs):
     return b
 
 
+def assemble_scalar(M):
+    """This rank's contribution to a compiled scalar form (sum over ranks is the caller's)."""
+    return dolfinx.fem.assemble_scalar(M)
+
+
 def locate_boundary_dofs(V, marker):
     """Dofs of V on boundary facets where marker(x) is true (x has shape (3, n))."""
     mesh = V.mesh

@@ -193,3 +193,83 @@ def _solve_pep(K, G, M, nmodes):
                               f"iterations (converged reason {reason})")
     _check_backward_errors(modes[:nmodes], "PEP")
     return ModeSet(modes[:nmodes], "PEP", dict(effective), its, nconv)
+
+
+def _matrix_norm(A):
+    return 0.0 if A is None else A.norm(PETSc.NormType.NORM_INFINITY)
+
+
+def backward_error(K, G, M, lam, a, b, norms=None):
+    """η = ‖(K + λG + λ²M)x‖ / ((‖K‖ + |λ|‖G‖ + |λ|²‖M‖)‖x‖) for x = a + ib (PETSc Vecs), ∞-norms of the
+    matrices, 2-norms of vectors (the normwise backward error of Tisseur, 2000)."""
+    nK, nG, nM = norms or (_matrix_norm(K), _matrix_norm(G), _matrix_norm(M))
+    al, be = lam.real, lam.imag
+    re, im, t = a.duplicate(), a.duplicate(), a.duplicate()
+    K.mult(a, re)
+    K.mult(b, im)
+    M.mult(a, t)
+    re.axpy(al * al - be * be, t)
+    im.axpy(2 * al * be, t)
+    M.mult(b, t)
+    re.axpy(-2 * al * be, t)
+    im.axpy(al * al - be * be, t)
+    if G is not None:
+        G.mult(a, t)
+        re.axpy(al, t)
+        im.axpy(be, t)
+        G.mult(b, t)
+        re.axpy(-be, t)
+        im.axpy(al, t)
+    num = np.hypot(re.norm(), im.norm())
+    den = (nK + abs(lam) * nG + abs(lam) ** 2 * nM) * np.hypot(a.norm(), b.norm())
+    for v in (re, im, t):
+        v.destroy()
+    return float(num / den)
+
+
+def rayleigh_refine(modeset, K, G, M, stiffness_quadratic=None):
+    """Replace each eigenvalue by the Rayleigh functional of its eigenvector, then re-measure its backward error.
+
+    For x = a + ib and λ = iω, xᴴ(K + λG + λ²M)x = 0 reads  k − 2ω g − ω² m = 0  with
+    k = aᵀKa + bᵀKb, m = aᵀMa + bᵀMb, g = aᵀGb.  The root is stationary in x (Q(iω) is
+    Hermitian for real ω), so its error is quadratic in the eigenvector's.  More to the
+    point, `stiffness_quadratic(v)` may evaluate vᵀKv as an integral of the strain energy
+    density of v, free of the cancellation in Σ K_ij v_i v_j: for a thin blade K's
+    entries are ~‖K‖/‖M‖ ≈ 1e11 times the first flap eigenvalue, so any round-off in
+    assembling K (another MPI partition, a rotated frame, other units) moves the
+    solver's eigenvalue by ~1e-6; the functional is invariant to ~1e-12.
+    Flagged modes (real parts: unstable or not converged) keep the solver's value.
+    """
+    quad = stiffness_quadratic or (lambda v: _quadratic(K, v))
+    norms = (_matrix_norm(K), _matrix_norm(G), _matrix_norm(M))
+    a, b = K.createVecs()
+    for mode in modeset.modes:
+        a.setArray(mode.vector.real.copy())
+        b.setArray(mode.vector.imag.copy())
+        if not mode.flagged:
+            k = quad(a) + quad(b)
+            m = _quadratic(M, a) + _quadratic(M, b)
+            g = 0.0
+            if G is not None:
+                t = b.duplicate()
+                G.mult(b, t)
+                g = a.dot(t)
+                t.destroy()
+            disc = g * g + m * k
+            if disc >= 0 and m > 0:
+                roots = [(-g + s * np.sqrt(disc)) / m for s in (1.0, -1.0)]
+                w = min(roots, key=lambda r: abs(r - mode.eigenvalue.imag))
+                if w > 0:
+                    mode.eigenvalue = complex(0.0, w)
+        mode.backward_error = backward_error(K, G, M, mode.eigenvalue, a, b, norms)
+    a.destroy(), b.destroy()
+    modeset.modes.sort(key=lambda m: (abs(m.eigenvalue.imag), abs(m.eigenvalue.real)))
+    return modeset
+
+
+def _quadratic(A, v):
+    t = v.duplicate()
+    A.mult(v, t)
+    r = v.dot(t)
+    t.destroy()
+    return r

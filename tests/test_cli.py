@@ -1,0 +1,91 @@
+"""The command line: scene validation (exit 2, nothing written), failures kept per speed,
+PETSc/SLEPc options from the command line, and the output files' shape."""
+import csv
+import json
+import math
+
+import pytest
+
+from conftest import paper_scene, run_cli, write_toml
+
+CSV_HEADER = ["model", "omega", "mode", "label", "frequency_rad_s", "frequency_hz", "backward_error"]
+
+BAD = [  # (id, scene changes, text the one-line message must contain)
+    ("typo-key", {"material": {"densty": 2700.0}}, "did you mean 'density'"),
+    ("rho-zero", {"material": {"density": 0.0}}, "[material] density = 0.0: must be > 0"),
+    ("rho-negative", {"material": {"density": -1.0}}, "[material] density"),
+    ("E-zero", {"material": {"youngs_modulus": 0.0}}, "[material] youngs_modulus = 0.0: must be > 0"),
+    ("nu-half", {"material": {"poisson_ratio": 0.5}}, "must be in (-1, 0.5)"),
+    ("nu-minus-one", {"material": {"poisson_ratio": -1.0}}, "must be in (-1, 0.5)"),
+    ("length-zero", {"blade": {"length": 0.0}}, "[blade] length = 0.0: must be > 0"),
+    ("width-negative", {"blade": {"width": -0.3}}, "[blade] width"),
+    ("thickness-zero", {"blade": {"thickness": 0}}, "[blade] thickness"),
+    ("zero-axis", {"rotation": {"axis": [0.0, 0.0, 0.0]}}, "[rotation] axis = [0.0, 0.0, 0.0]: must be a non-zero"),
+    ("nan-speed", {"rotation": {"speed_fractions": [0.0, float("nan")]}}, "[rotation] speed_fractions"),
+    ("inf-speed", {"rotation": {"speeds": [float("inf")]}}, "[rotation] speeds"),
+    ("resolution-zero", {"model": [{"name": "s", "type": "solid3d", "resolution": [0, 4, 1]}]},
+     "resolution = [0, 4, 1]"),
+    ("degree-zero", {"model": [{"name": "s", "type": "solid3d", "degree": 0}]}, "degree = 0: must be an integer >= 1"),
+]
+
+
+@pytest.mark.parametrize("case,changes,message", BAD, ids=[b[0] for b in BAD])
+def test_bad_scene_exits_2_with_one_line_and_writes_nothing(tmp_path, case, changes, message):
+    scene = write_toml(tmp_path / "bad.toml", paper_scene(**changes))
+    out = tmp_path / "out"
+    r = run_cli(["run", str(scene), "--out", str(out)])
+    assert r.returncode == 2, r.stderr
+    lines = [l for l in r.stderr.splitlines() if l.strip()]
+    assert len(lines) == 1 and message in lines[0], r.stderr
+    assert not out.exists()
+
+
+def test_run_writes_csv_and_json(tmp_path):
+    scene = write_toml(tmp_path / "s.toml", paper_scene(rotation={"speed_fractions": [0.0, 0.5]},
+                                                         output={"modes": 4}))
+    r = run_cli(["run", str(scene), "--out", str(tmp_path / "o")])
+    assert r.returncode == 0, r.stderr
+    rows = list(csv.reader(open(tmp_path / "o" / "frequencies.csv")))
+    assert rows[0] == CSV_HEADER and len(rows) == 1 + 2 * 4
+    for row in rows[1:]:
+        f_rad, f_hz = float(row[4]), float(row[5])
+        assert math.isclose(f_hz, f_rad / (2 * math.pi), rel_tol=1e-12)
+        assert float(row[6]) < 1e-9
+    doc = json.load(open(tmp_path / "o" / "results.json"))
+    assert doc["status"] == "complete" and doc["models"][0]["ndofs"] > 0
+    assert {"dolfinx", "petsc", "slepc4py"} <= set(doc["versions"])
+    assert doc["scene"]["material"]["density"] == 2699.23
+    sp = doc["models"][0]["speeds"][1]
+    assert sp["solver"]["type"] == "PEP" and sp["equilibrium"]["converged"]
+    assert set(sp["seconds"]) >= {"equilibrium", "operators", "eigen"}
+    assert "flap" in r.stdout and "rad/s" in r.stdout and "Hz" in r.stdout
+
+
+def test_failed_speed_is_recorded_and_the_others_written(tmp_path):
+    """One Newton iteration cannot reach equilibrium: Ω > 0 fails with its reason, Ω = 0 is kept."""
+    scene = write_toml(tmp_path / "s.toml", paper_scene(rotation={"speed_fractions": [0.0, 1.0]}))
+    r = run_cli(["run", str(scene), "--out", str(tmp_path / "o"), "--quiet",
+                 "-equilibrium_snes_max_it", "1"])
+    assert r.returncode == 1
+    assert "DIVERGED_MAX_IT" in r.stderr and "27.02" in r.stderr
+    rows = list(csv.reader(open(tmp_path / "o" / "frequencies.csv")))
+    assert {row[1] for row in rows[1:]} == {"0.0"}
+    doc = json.load(open(tmp_path / "o" / "results.json"))
+    assert doc["status"] == "failed"
+    assert doc["failures"][0]["omega"] == pytest.approx(27.02) and "SNES" in doc["failures"][0]["error"]
+
+
+def test_command_line_options_override_defaults(tmp_path):
+    """-pep_type linear replaces TOAR, -pep_view shows it applied; the frequencies do not change."""
+    scene = write_toml(tmp_path / "s.toml", paper_scene(rotation={"speed_fractions": [1.0]},
+                                                         output={"modes": 3}))
+    ref = run_cli(["run", str(scene), "--out", str(tmp_path / "a"), "--quiet"])
+    lin = run_cli(["run", str(scene), "--out", str(tmp_path / "b"), "--quiet",
+                   "-pep_type", "linear", "-pep_view"])
+    assert ref.returncode == 0 and lin.returncode == 0, lin.stderr
+    assert "type: linear" in lin.stdout
+    fa = [float(r[4]) for r in list(csv.reader(open(tmp_path / "a" / "frequencies.csv")))[1:]]
+    fb = [float(r[4]) for r in list(csv.reader(open(tmp_path / "b" / "frequencies.csv")))[1:]]
+    assert fa == pytest.approx(fb, rel=1e-8)
+    doc = json.load(open(tmp_path / "b" / "results.json"))
+    assert doc["petsc_options"]["pep_type"] == "linear"
