@@ -1,23 +1,6 @@
-# The two commands of the README:
-#   make demo   install everything, then run the default study (scenes/maqueda2007.toml)
-#   make test   install everything, then run the test suite
-VENV ?= $(CURDIR)/.venv
-OUT ?= out
-PYTEST_ARGS ?=
-
-.PHONY: install demo test tables bench clean
-
-install:
-	@sh scripts/install.sh $(VENV)
-
-demo: install
-	$(VENV)/bin/rotblade run scenes/maqueda2007.toml --out $(OUT)
-
-test: install
-	$(VENV)/bin/python -m pytest $(PYTEST_ARGS)
-
-tables: install
-	$(VENV)/bin/rotblade tables --out $(OUT)
-
+# Convenience wrapper around ./do.sh (which needs only /bin/sh: a fresh Debian has no make).
+.PHONY: install demo test tables clean
+install demo test tables:
+	./do.sh $@
 clean:
-	rm -rf $(VENV) $(OUT) .pytest_cache
+	rm -rf .venv out .pytest_cache
