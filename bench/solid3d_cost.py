@@ -38,7 +38,7 @@ def measure(res, degree, repeats=3):
     from mpi4py import MPI
     from rotblade.models.solid3d import Solid3D
     from rotblade.scene import parse
-    from rotblade.solvers.eigen import rayleigh_refine, solve_modes
+    from rotblade.solvers.eigen import solve_modes
     from rotblade.solvers.equilibrium import EquilibriumSolver
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
     from conftest import flap_lag
@@ -59,8 +59,7 @@ def measure(res, degree, repeats=3):
         t1 = time.perf_counter()
         K, G, M = m.operators(omega)
         t2 = time.perf_counter()
-        ms = solve_modes(K, M, G, nmodes=6)
-        rayleigh_refine(ms, K, G, M, m.stiffness_quadratic)
+        ms = solve_modes(K, M, G, nmodes=6, stiffness_quadratic=m.stiffness_quadratic)
         t3 = time.perf_counter()
         modes = []
         for mo in ms.modes:
@@ -76,7 +75,7 @@ def measure(res, degree, repeats=3):
             freqs[omega] = f
             if omega:
                 t0 = time.perf_counter()
-                solve_modes(K, M, None, nmodes=6)
+                solve_modes(K, M, None, nmodes=6, refine=False)
                 tref = time.perf_counter() - t0
                 cur = {"equilibrium": te, "operators": to, "modes": tm, "eps_reference": tref}
                 best = {k: min(v, best.get(k, v)) for k, v in cur.items()}

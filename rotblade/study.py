@@ -11,7 +11,7 @@ import traceback
 from petsc4py import PETSc
 
 from rotblade import registry
-from rotblade.solvers.eigen import EigenSolveError, rayleigh_refine, solve_modes
+from rotblade.solvers.eigen import EigenSolveError, solve_modes
 from rotblade.solvers.equilibrium import EquilibriumError, EquilibriumSolver, solve_linear
 
 
@@ -93,8 +93,8 @@ class Study:
         t1 = time.perf_counter()
         K, G, M = model.operators(omega)
         t2 = time.perf_counter()
-        modeset = solve_modes(K, M, G, nmodes=self.scene.modes)
-        rayleigh_refine(modeset, K, G, M, getattr(model, "stiffness_quadratic", None))
+        modeset = solve_modes(K, M, G, nmodes=self.scene.modes,
+                              stiffness_quadratic=getattr(model, "stiffness_quadratic", None))
         t3 = time.perf_counter()
         result.solver = {"type": modeset.solver, "iterations": modeset.iterations,
                          "nconv": modeset.nconv, "options": modeset.options}

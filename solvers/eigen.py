@@ -111,59 +111,56 @@ def _local(v):
     return v.getArray(readonly=True).copy()
 
 
-def solve_modes(K, M, G=None, nmodes=6, comm=None):
+def solve_modes(K, M, G=None, nmodes=6, stiffness_quadratic=None, refine=True):
     """The `nmodes` eigenpairs of (K + λG + λ²M)φ = 0 nearest λ = 0 with Im λ ≥ 0.
 
     K, G, M: PETSc matrices (assembled, Dirichlet rows 1 in K and 0 in G, M) or
-    dense/sparse numpy matrices.  G None selects EPS, else PEP.
+    dense/sparse numpy matrices.  G None selects EPS, else PEP.  With `refine`, each
+    eigenvalue is replaced by the Rayleigh functional of its vector (see rayleigh_refine;
+    `stiffness_quadratic(v)` evaluates vᵀKv without cancellation when the model can)
+    and its backward error is measured here; otherwise SLEPc's backward error is kept.
+    A pair whose backward error exceeds BACKWARD_ERROR_LIMIT raises EigenSolveError.
     """
     K, M, G = as_petsc(K), as_petsc(M), as_petsc(G)
     t0 = time.perf_counter()
-    if G is None:
-        result = _solve_eps(K, M, nmodes)
-    else:
-        result = _solve_pep(K, G, M, nmodes)
+    solve = _solve_eps if G is None else _solve_pep
+    result = solve(K, G, M, nmodes, slepc_errors=not refine)
+    if refine:
+        rayleigh_refine(result, K, G, M, stiffness_quadratic)
+    bad = [m for m in result.modes if not m.backward_error <= BACKWARD_ERROR_LIMIT]
+    if bad:
+        raise EigenSolveError(
+            f"SLEPc {result.solver}: {len(bad)} of {len(result.modes)} eigenpairs have a backward error above "
+            f"{BACKWARD_ERROR_LIMIT:g} (worst {max(m.backward_error for m in bad):.2e}): not eigenpairs")
     result.seconds = time.perf_counter() - t0
     return result
 
 
-def _solve_eps(K, M, nmodes):
+def _solve_eps(K, G, M, nmodes, slepc_errors):
     eps = SLEPc.EPS().create(K.getComm())
     eps.setOperators(K, M)
     eps.setDimensions(nmodes)
     with petsc_options("", EPS_DEFAULTS) as effective:
         eps.setFromOptions()
     eps.solve()
-    reason = eps.getConvergedReason()
-    nconv = eps.getConverged()
-    its = eps.getIterationNumber()
+    reason, nconv, its = eps.getConvergedReason(), eps.getConverged(), eps.getIterationNumber()
     if reason < 0 or nconv < nmodes:
         raise EigenSolveError(f"SLEPc EPS ({eps.getType()}) converged {nconv} of {nmodes} requested "
                               f"eigenpairs after {its} iterations (converged reason {reason})")
     xr, xi = K.createVecs()
     modes = []
     for i in range(nconv):
-        mu = eps.getEigenpair(i, xr, xi)
-        mu = complex(mu)
-        err = eps.computeError(i, SLEPc.EPS.ErrorType.BACKWARD)
+        mu = complex(eps.getEigenpair(i, xr, xi))
+        err = eps.computeError(i, SLEPc.EPS.ErrorType.BACKWARD) if slepc_errors else np.nan
         # μ = ω² = −λ²:  λ = i√μ for μ > 0;  μ < 0 is a divergence (real λ)
-        lam = 1j * np.sqrt(mu) if mu.real >= 0 else complex(np.sqrt(-mu.real), 0.0)
+        lam = 1j * np.sqrt(mu.real) if mu.real >= 0 else complex(np.sqrt(-mu.real), 0.0)
         modes.append(Mode(lam, _local(xr) + 1j * _local(xi), float(err)))
     modes.sort(key=lambda m: abs(m.eigenvalue))
-    eps.destroy()
-    _check_backward_errors(modes[:nmodes], "EPS")
+    eps.destroy(), xr.destroy(), xi.destroy()
     return ModeSet(modes[:nmodes], "EPS", dict(effective), its, nconv)
 
 
-def _check_backward_errors(modes, solver):
-    bad = [m for m in modes if not m.backward_error <= BACKWARD_ERROR_LIMIT]
-    if bad:
-        worst = max(m.backward_error for m in bad)
-        raise EigenSolveError(f"SLEPc {solver}: {len(bad)} of {len(modes)} eigenpairs have a backward error "
-                              f"above {BACKWARD_ERROR_LIMIT:g} (worst {worst:.2e}): not eigenpairs of the problem")
-
-
-def _solve_pep(K, G, M, nmodes):
+def _solve_pep(K, G, M, nmodes, slepc_errors):
     pep = SLEPc.PEP().create(K.getComm())
     pep.setOperators([K, G, M])
     # eigenvalues come in pairs ±iω (and conjugates): ask for both members of each pair
@@ -174,24 +171,21 @@ def _solve_pep(K, G, M, nmodes):
     with petsc_options("", PEP_DEFAULTS) as effective:
         pep.setFromOptions()
     pep.solve()
-    reason = pep.getConvergedReason()
-    nconv = pep.getConverged()
-    its = pep.getIterationNumber()
+    reason, nconv, its = pep.getConvergedReason(), pep.getConverged(), pep.getIterationNumber()
     xr, xi = K.createVecs()
     modes = []
     for i in range(nconv):
         lam = complex(pep.getEigenpair(i, xr, xi))
         if lam.imag < 0:                 # the conjugate/negative partner of a kept pair
             continue
-        err = pep.computeError(i, SLEPc.PEP.ErrorType.BACKWARD)
+        err = pep.computeError(i, SLEPc.PEP.ErrorType.BACKWARD) if slepc_errors else np.nan
         modes.append(Mode(lam, _local(xr) + 1j * _local(xi), float(err)))
     modes.sort(key=lambda m: (abs(m.eigenvalue.imag), abs(m.eigenvalue.real)))
-    pep.destroy()
+    pep.destroy(), xr.destroy(), xi.destroy()
     if reason < 0 or len(modes) < nmodes:
         raise EigenSolveError(f"SLEPc PEP ({effective.get('pep_type', 'toar')}) delivered {len(modes)} of "
                               f"{nmodes} requested eigenpairs ({nconv} converged eigenvalues) after {its} "
                               f"iterations (converged reason {reason})")
-    _check_backward_errors(modes[:nmodes], "PEP")
     return ModeSet(modes[:nmodes], "PEP", dict(effective), its, nconv)
 
 
@@ -199,36 +193,8 @@ def _matrix_norm(A):
     return 0.0 if A is None else A.norm(PETSc.NormType.NORM_INFINITY)
 
 
-def backward_error(K, G, M, lam, a, b, norms=None):
-    """η = ‖(K + λG + λ²M)x‖ / ((‖K‖ + |λ|‖G‖ + |λ|²‖M‖)‖x‖) for x = a + ib (PETSc Vecs), ∞-norms of the
-    matrices, 2-norms of vectors (the normwise backward error of Tisseur, 2000)."""
-    nK, nG, nM = norms or (_matrix_norm(K), _matrix_norm(G), _matrix_norm(M))
-    al, be = lam.real, lam.imag
-    re, im, t = a.duplicate(), a.duplicate(), a.duplicate()
-    K.mult(a, re)
-    K.mult(b, im)
-    M.mult(a, t)
-    re.axpy(al * al - be * be, t)
-    im.axpy(2 * al * be, t)
-    M.mult(b, t)
-    re.axpy(-2 * al * be, t)
-    im.axpy(al * al - be * be, t)
-    if G is not None:
-        G.mult(a, t)
-        re.axpy(al, t)
-        im.axpy(be, t)
-        G.mult(b, t)
-        re.axpy(-be, t)
-        im.axpy(al, t)
-    num = np.hypot(re.norm(), im.norm())
-    den = (nK + abs(lam) * nG + abs(lam) ** 2 * nM) * np.hypot(a.norm(), b.norm())
-    for v in (re, im, t):
-        v.destroy()
-    return float(num / den)
-
-
 def rayleigh_refine(modeset, K, G, M, stiffness_quadratic=None):
-    """Replace each eigenvalue by the Rayleigh functional of its eigenvector, then re-measure its backward error.
+    """Replace each eigenvalue by the Rayleigh functional of its eigenvector and measure its backward error.
 
     For x = a + ib and λ = iω, xᴴ(K + λG + λ²M)x = 0 reads  k − 2ω g − ω² m = 0  with
     k = aᵀKa + bᵀKb, m = aᵀMa + bᵀMb, g = aᵀGb.  The root is stationary in x (Q(iω) is
@@ -239,37 +205,41 @@ def rayleigh_refine(modeset, K, G, M, stiffness_quadratic=None):
     assembling K (another MPI partition, a rotated frame, other units) moves the
     solver's eigenvalue by ~1e-6; the functional is invariant to ~1e-12.
     Flagged modes (real parts: unstable or not converged) keep the solver's value.
+
+    The backward error is η = ‖(K + λG + λ²M)x‖ / ((‖K‖ + |λ|‖G‖ + |λ|²‖M‖)‖x‖)
+    (∞-norms of the matrices, 2-norms of vectors; Tisseur 2000).
     """
-    quad = stiffness_quadratic or (lambda v: _quadratic(K, v))
-    norms = (_matrix_norm(K), _matrix_norm(G), _matrix_norm(M))
+    norms = [_matrix_norm(A) for A in (K, G, M)]
     a, b = K.createVecs()
+    Ka, Kb, Ma, Mb, Ga, Gb = (a.duplicate() for _ in range(6))
     for mode in modeset.modes:
         a.setArray(mode.vector.real.copy())
         b.setArray(mode.vector.imag.copy())
+        K.mult(a, Ka), K.mult(b, Kb), M.mult(a, Ma), M.mult(b, Mb)
+        if G is not None:
+            G.mult(a, Ga), G.mult(b, Gb)
         if not mode.flagged:
-            k = quad(a) + quad(b)
-            m = _quadratic(M, a) + _quadratic(M, b)
-            g = 0.0
-            if G is not None:
-                t = b.duplicate()
-                G.mult(b, t)
-                g = a.dot(t)
-                t.destroy()
+            k = (stiffness_quadratic(a) + stiffness_quadratic(b)) if stiffness_quadratic else a.dot(Ka) + b.dot(Kb)
+            m = a.dot(Ma) + b.dot(Mb)
+            g = a.dot(Gb) if G is not None else 0.0
             disc = g * g + m * k
             if disc >= 0 and m > 0:
                 roots = [(-g + s * np.sqrt(disc)) / m for s in (1.0, -1.0)]
                 w = min(roots, key=lambda r: abs(r - mode.eigenvalue.imag))
                 if w > 0:
                     mode.eigenvalue = complex(0.0, w)
-        mode.backward_error = backward_error(K, G, M, mode.eigenvalue, a, b, norms)
-    a.destroy(), b.destroy()
+        # residual P(λ)x = re + i im, with λ = α + iβ
+        al, be = mode.eigenvalue.real, mode.eigenvalue.imag
+        c2, s2 = al * al - be * be, 2 * al * be
+        re, im = Ka.copy(), Kb.copy()
+        re.axpy(c2, Ma), re.axpy(-s2, Mb), im.axpy(c2, Mb), im.axpy(s2, Ma)
+        if G is not None:
+            re.axpy(al, Ga), re.axpy(-be, Gb), im.axpy(al, Gb), im.axpy(be, Ga)
+        lam = abs(mode.eigenvalue)
+        den = (norms[0] + lam * norms[1] + lam ** 2 * norms[2]) * np.hypot(a.norm(), b.norm())
+        mode.backward_error = float(np.hypot(re.norm(), im.norm()) / den)
+        re.destroy(), im.destroy()
+    for v in (a, b, Ka, Kb, Ma, Mb, Ga, Gb):
+        v.destroy()
     modeset.modes.sort(key=lambda m: (abs(m.eigenvalue.imag), abs(m.eigenvalue.real)))
     return modeset
-
-
-def _quadratic(A, v):
-    t = v.duplicate()
-    A.mult(v, t)
-    r = v.dot(t)
-    t.destroy()
-    return r
