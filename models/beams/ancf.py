@@ -18,7 +18,11 @@ Element routines are vectorised over elements and quadrature points (einsum).
 
 Coordinates: q (full) are the absolute nodal coordinates in the rotating frame, slot by
 slot; the root constraints (63) fix r, r_y|x, r_y|z and r_z|x, so q = B q_i + γ (54)
-with B a selection and γ the reference values of the fixed entries.
+with B the selection of the free entries and γ = q₀ the reference coordinates (its fixed
+entries are the constrained values).  Thus q_i = 0 is the undeformed blade and q_i holds
+the change of the free absolute coordinates — the same equations as with γ zero on the
+free entries, but the strains are evaluated from gradient *changes* (no 1 − 1
+cancellation in ½(r·r − 1)), which keeps Newton's residual free of a round-off floor.
 """
 from dataclasses import dataclass
 
@@ -58,50 +62,74 @@ class StrainTerm:
     C (nI, nI) and weights w (nq,)  → energy Σ_q w_q ½ ε_qᵀ C ε_q,  or
     C_coupled (nq·nI, nq·nI)        → energy ½ ε_flatᵀ C_coupled ε_flat (strains of different
                                       points coupled, e.g. a Hellinger–Reissner condensation)
+    g_ref (nA, 3)   the gradients gₐ of the undeformed blade (exact: e_x, e_y, e_z or 0);
+                    methods take the element coordinate *changes* U = e − e₀ and use
+                    gₐ = gₐ_ref + Dₐ U, εᵢ = Σ Qᵢₐᵦ (2 gₐ_ref + Dₐ U)·(Dᵦ U) + ε_ref
     """
     D: np.ndarray
     Q: np.ndarray
     c: np.ndarray
+    g_ref: np.ndarray
     C: np.ndarray = None
     w: np.ndarray = None
     C_coupled: np.ndarray = None
 
     def __post_init__(self):
         self.Q = 0.5 * (self.Q + np.swapaxes(self.Q, 1, 2))
-        self.QD = np.einsum("iab,qak->qibk", self.Q, self.D)      # (nq, nI, nA, ns)
+        self.eps_ref = np.einsum("iab,ad,bd->i", self.Q, self.g_ref, self.g_ref) + self.c
+        # the few non-zero Qᵢₐᵦ (each strain couples one or two pairs of gradients)
+        self._nz = [(i, a, b, self.Q[i, a, b]) for i, a, b in zip(*np.nonzero(self.Q))]
+        self._pairs = sorted({(a, b) for _, a, b, _ in self._nz})
 
-    def strains(self, Xe):
-        g = np.einsum("qak,ekd->eqad", self.D, Xe)
-        return g, np.einsum("iab,eqad,eqbd->eqi", self.Q, g, g) + self.c
+    def strains(self, Ue):
+        du = np.einsum("qak,ekd->eqad", self.D, Ue)
+        g = self.g_ref + du
+        eps = np.broadcast_to(self.eps_ref, du.shape[:2] + self.eps_ref.shape).copy()
+        w = 2.0 * self.g_ref + du
+        for (a, b) in self._pairs:
+            p = np.einsum("eqd,eqd->eq", w[:, :, a], du[:, :, b])
+            for i, a2, b2, qv in self._nz:
+                if (a2, b2) == (a, b):
+                    eps[:, :, i] += qv * p
+        return g, eps
 
     def _stress(self, eps):
         if self.C_coupled is not None:
             E, nq, nI = eps.shape
             return (eps.reshape(E, nq * nI) @ self.C_coupled).reshape(E, nq, nI)
-        return np.einsum("ij,eqj->eqi", self.C, eps) * self.w[None, :, None]
+        return (eps @ self.C.T) * self.w[None, :, None]
 
-    def energy(self, Xe):
-        _, eps = self.strains(Xe)
+    def energy(self, Ue):
+        _, eps = self.strains(Ue)
         return 0.5 * np.einsum("eqi,eqi->e", eps, self._stress(eps))
 
-    def forces(self, Xe, with_tangent=True):
+    def _strain_gradients(self, g):
+        """∂εᵢ/∂eₖ = 2 Σₐᵦ Qᵢₐᵦ Dₐₖ gᵦ, shape (E, nq, nI, ns, 3)."""
+        E, nq = g.shape[:2]
+        nI, ns = self.Q.shape[0], self.D.shape[2]
+        deps = np.zeros((E, nq, nI, ns, 3))
+        for i, a, b, qv in self._nz:
+            deps[:, :, i] += (2.0 * qv) * self.D[None, :, a, :, None] * g[:, :, b, None, :]
+        return deps
+
+    def forces(self, Ue, with_tangent=True):
         """Element gradient (E, ns, 3) and Hessian (E, ns·3, ns·3) of the energy."""
-        g, eps = self.strains(Xe)
+        g, eps = self.strains(Ue)
         sig = self._stress(eps)
-        deps = 2.0 * np.einsum("qibk,eqbd->eqikd", self.QD, g)      # ∂ε/∂e
-        r = np.einsum("eqi,eqikd->ekd", sig, deps)
+        deps = self._strain_gradients(g)
+        E, nq, nI, ns, _ = deps.shape
+        Bm = deps.reshape(E, nq * nI, ns * 3)
+        r = (sig.reshape(E, 1, nq * nI) @ Bm).reshape(E, ns, 3)
         if not with_tangent:
             return r, None
-        E, nq, nI, ns, _ = deps.shape
-        Bm = deps.reshape(E, nq, nI, ns * 3)
         if self.C_coupled is not None:
-            Bf = Bm.reshape(E, nq * nI, ns * 3)
-            Km = np.swapaxes(Bf, 1, 2) @ (self.C_coupled @ Bf)
+            Km = np.swapaxes(Bm, 1, 2) @ (self.C_coupled @ Bm)
         else:
-            CB = np.einsum("ij,eqjn->eqin", self.C, Bm) * self.w[None, :, None, None]
-            Km = np.swapaxes(Bm.reshape(E, nq * nI, -1), 1, 2) @ CB.reshape(E, nq * nI, -1)
-        SQ = np.einsum("eqi,iab->eqab", sig, self.Q)
-        Kg = 2.0 * np.einsum("qak,eqab,qbl->ekl", self.D, SQ, self.D, optimize=True)
+            CB = np.matmul(self.C, Bm.reshape(E, nq, nI, -1)) * self.w[None, :, None, None]
+            Km = np.swapaxes(Bm, 1, 2) @ CB.reshape(E, nq * nI, -1)
+        SQ = np.einsum("eqi,iab->eqab", sig, self.Q)                  # Σᵢ σᵢ Qᵢₐᵦ
+        DS = np.einsum("qak,eqab->ekqb", self.D, SQ).reshape(E, ns, -1)
+        Kg = 2.0 * DS @ self.D.reshape(-1, ns)                        # 2 Σ Dₐₖ (σQ)ₐᵦ Dᵦₗ
         Kg = (Kg[:, :, None, :, None] * np.eye(3)[None, None, :, None, :]).reshape(E, ns * 3, ns * 3)
         return r, Km + Kg
 
@@ -174,7 +202,14 @@ class ANCFModel(BeamModel):
     """
     SLOTS_PER_NODE = 4   # r, r_x, r_y, r_z  (31)/(47)
 
-    def _setup(self, **options):
+    ROOT_CONSTRAINTS = ("paper", "clamped")
+
+    def _setup(self, root_constraints="paper", **options):
+        """root_constraints: "paper" — (63): r, r_y|x, r_y|z, r_z|x fixed, r_x free;
+        "clamped" — (63) plus r_x|y = r_x|z = 0 (centreline slope clamped too)."""
+        if root_constraints not in self.ROOT_CONSTRAINTS:
+            raise ValueError(f"root_constraints must be one of {self.ROOT_CONSTRAINTS}")
+        self.root_constraints = root_constraints
         self._options(**options)
         self.nodes, self.elem_slots, fixed = self._mesh()
         nn = self.nodes.shape[0]
@@ -189,7 +224,7 @@ class ANCFModel(BeamModel):
         mask = np.ones(self.nfull, dtype=bool)
         mask[np.asarray(fixed, dtype=int)] = False
         self.free = np.flatnonzero(mask)
-        self.gamma = np.where(mask, 0.0, self.q0_full)          # (54)
+        self.gamma = self.q0_full.copy()                        # (54), see module doc
         ns = self.elem_slots.shape[1]
         self.ns = ns
         self.elem_dofs = (3 * self.elem_slots[:, :, None] + np.arange(3)).reshape(-1, 3 * ns)
@@ -221,23 +256,26 @@ class ANCFModel(BeamModel):
         return self.free.size
 
     def reference_state(self):
-        return self.q0_full[self.free].copy()
+        return np.zeros(self.ndofs)
+
+    def _full_change(self, q):
+        d = np.zeros(self.nfull)
+        d[self.free] = q
+        return d
 
     def full_coordinates(self, q):
         """q = B q_i + γ (54)."""
-        x = self.gamma.copy()
-        x[self.free] = q
-        return x
+        return self.gamma + self._full_change(q)
 
-    def _element_coordinates(self, q):
-        return self.full_coordinates(q).reshape(self.nslot, 3)[self.elem_slots]   # (E, ns, 3)
+    def _element_changes(self, q):
+        return self._full_change(q).reshape(self.nslot, 3)[self.elem_slots]   # (E, ns, 3)
 
     def strain_energy(self, q):
-        Xe = self._element_coordinates(np.asarray(q, dtype=float))
-        return float(sum(t.energy(Xe).sum() for t in self.terms))
+        Ue = self._element_changes(np.asarray(q, dtype=float))
+        return float(sum(t.energy(Ue).sum() for t in self.terms))
 
     def _elastic(self, q, with_tangent):
-        Xe = self._element_coordinates(np.asarray(q, dtype=float))
+        Xe = self._element_changes(np.asarray(q, dtype=float))
         r = np.zeros(self.nfull)
         K = np.zeros((self.nfull, self.nfull)) if with_tangent else None
         idx = self.elem_dofs
@@ -260,7 +298,7 @@ class ANCFModel(BeamModel):
         if w2 != 0.0:
             r = r - w2 * self._load1                              # X-part: Ms⊗P q₀ − m⊗P p
             if self.effects.spin_softening:                       # u-part: Ms⊗P (q − q₀)
-                r = r - w2 * (self._MsP1 @ (self.full_coordinates(q) - self.q0_full))
+                r = r - w2 * (self._MsP1 @ self._full_change(q))
         return r[self.free]
 
     def tangent(self, q, omega):
@@ -313,3 +351,57 @@ class ANCFModel(BeamModel):
         }
         wx = np.broadcast_to(self._mass_points["w_span"], mean.shape[:2]).ravel()
         return wx, {k: v.ravel() for k, v in dens.items()}
+
+
+def _tensor_points(*rules):
+    """Tensor-product quadrature from 1D (points, weights) rules: flattened points and weights."""
+    pts = np.meshgrid(*[r[0] for r in rules], indexing="ij")
+    wts = np.meshgrid(*[r[1] for r in rules], indexing="ij")
+    return [p.ravel() for p in pts], np.prod([w.ravel() for w in wts], axis=0)
+
+
+def root_fixed_entries(node):
+    """Entries fixed by (63) at a root node: r (3), r_y|x, r_y|z, r_z|x."""
+    s = 4 * node
+    return [3 * s, 3 * s + 1, 3 * s + 2, 3 * (s + 2) + 0, 3 * (s + 2) + 2, 3 * (s + 3) + 0]
+
+
+def slope_fixed_entries(node):
+    """r_x|y and r_x|z at a node (the extra entries of the "clamped" root)."""
+    s = 4 * node
+    return [3 * (s + 1) + 1, 3 * (s + 1) + 2]
+
+
+class ANCFBeamModel(ANCFModel):
+    """The 24-DOF beam element (31)–(32), (64)–(65) on a uniform mesh; root constraints (63)."""
+
+    def _mesh(self):
+        ne = self.elements
+        self.le = self.length / ne
+        nodes = np.zeros((ne + 1, 3))
+        nodes[:, 0] = np.linspace(0.0, self.length, ne + 1)
+        e = np.arange(ne)[:, None]
+        slots = np.hstack([4 * e + np.arange(4), 4 * (e + 1) + np.arange(4)])
+        # (63) at the first node: r (slot 0), r_y|x, r_y|z (slot 2), r_z|x (slot 3); r_x free
+        fixed = root_fixed_entries(0)
+        if self.root_constraints == "clamped":
+            fixed += slope_fixed_entries(0)
+        return nodes, slots, fixed
+
+    def _mass_quadrature(self):
+        """Exact for ∫ρSₖSₗ: 4 points along ξ (degree 6), 2 × 2 over the section (degree 2)."""
+        from .base import gauss_legendre
+        h, w = self.thickness, self.width
+        rx = gauss_legendre(4)
+        ry = gauss_legendre(2, -w / 2, w / 2)
+        rz = gauss_legendre(2, -h / 2, h / 2)
+        (xi, y, z), wq = _tensor_points(rx, ry, rz)
+        S = beam_shape_functions(self.le, xi, y, z)
+        info = {"shape": (4, 4), "y": y, "z": z,
+                "w_section": np.outer(ry[1], rz[1]).ravel(), "w_span": rx[1] * self.le}
+        return S, wq * self.le, info
+
+    def _centerline_operators(self, xi, ops):
+        """D[q, a, k] for derivative multi-indices `ops` at centerline points (x = ξl, 0, 0)."""
+        zero = np.zeros_like(xi)
+        return np.stack([beam_shape_functions(self.le, xi, zero, zero, *d) for d in ops], axis=1)

@@ -145,40 +145,63 @@ class BeamModel(abc.ABC):
         residual relative to the centrifugal load, each component scaled to the same
         physical dimension (√energy), so the test is unit-system invariant.  No Newton
         at ω = 0 or when centrifugal stiffening is off; one linear solve when
-        geometric nonlinearity is off.  Raises EquilibriumNotConverged on failure.
+        geometric nonlinearity is off.  If Newton from q0 (default: undeformed) fails —
+        above the first lag frequency the unstressed tangent is indefinite — the load
+        is ramped: ω_k = ω √(k/n), k = 1…n, n = 2, 4, 8, 16, each step starting from
+        the previous one.  Raises EquilibriumNotConverged if all of that fails.
         """
         q_ref = self.reference_state()
         self.newton_iterations = 0
         omega = float(omega)
         if omega == 0.0 or not self.effects.centrifugal_stiffening:
             return q_ref.copy()
-        D = self._scaling()
-        r_load = self.residual(q_ref, omega)
-        load = np.linalg.norm(D * r_load)
-        if load == 0.0:
-            return q_ref.copy()
         if not self.effects.geometric_nonlinearity:
+            r_load = self.residual(q_ref, omega)
+            if not np.any(r_load):
+                return q_ref.copy()
             self.newton_iterations = 1
             return q_ref - np.linalg.solve(self.tangent(q_ref, omega), r_load)
-        q = q_ref.copy() if q0 is None else np.array(q0, dtype=float)
+        start = q_ref if q0 is None else np.array(q0, dtype=float)
+        try:
+            return self._newton(omega, start, rtol, max_iterations)
+        except EquilibriumNotConverged as exc:
+            first_failure = exc
+        for n in (2, 4, 8, 16):
+            q = q_ref.copy()
+            try:
+                for k in range(1, n + 1):
+                    q = self._newton(omega * np.sqrt(k / n), q, rtol, max_iterations,
+                                     keep_count=True)
+                return q
+            except EquilibriumNotConverged:
+                continue
+        raise first_failure
+
+    def _newton(self, omega, q, rtol, max_iterations, keep_count=False):
+        if not keep_count:
+            self.newton_iterations = 0
+        D = self._scaling()
+        load = np.linalg.norm(D * self.residual(self.reference_state(), omega))
+        if load == 0.0:
+            return q.copy()
         history = []
         for it in range(max_iterations + 1):
-            r = r_load if (it == 0 and q0 is None) else self.residual(q, omega)
+            r = self.residual(q, omega)
             history.append(np.linalg.norm(D * r) / load)
             if history[-1] <= rtol:
-                self.newton_iterations = it
                 return q
-            if it == max_iterations:
+            stalled = it >= 10 and history[-1] > 1e-3       # quadratic convergence is long overdue
+            if it == max_iterations or stalled or not np.isfinite(history[-1]) or history[-1] > 1e8:
                 break
             try:
                 dq = np.linalg.solve(self.tangent(q, omega), -r)
-            except np.linalg.LinAlgError as exc:
-                raise EquilibriumNotConverged(
-                    f"{self.name}: singular tangent at Newton iteration {it}, omega={omega}") from exc
+            except np.linalg.LinAlgError:
+                break
             q = q + dq
+            self.newton_iterations += 1
         raise EquilibriumNotConverged(
-            f"{self.name}: Newton did not converge at omega={omega} in {max_iterations} iterations; "
-            f"relative residuals {['%.2e' % h for h in history]}")
+            f"{self.name}: Newton did not converge at omega={omega} in {len(history) - 1} "
+            f"iterations; relative residuals {['%.2e' % h for h in history]}")
 
     def operators(self, omega, q_s):
         """(K, G or None, M) of the linearised problem (K + λG + λ²M)φ = 0 about q_s, (61)-(62)."""

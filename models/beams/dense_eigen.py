@@ -1,14 +1,21 @@
 """Small eigen-solvers for (K + λG + λ²M)φ = 0 with numpy/scipy (no PETSc).
 
 `solve_quadratic(K, G, M)`:
-  G is None → generalised symmetric problem Kφ = ω²Mφ (scipy.linalg.eigh), λ = ±iω;
+  G is None → generalised symmetric problem Kφ = ω²Mφ (scipy.linalg.eigh; solved as
+              Mφ = ω⁻²Kφ when K > 0, see below), λ = ±iω;
   otherwise  → first companion linearisation of the quadratic problem,
 
       [ 0   1 ] [φ ]     [1  0] [φ ]
       [-K  −G ] [λφ] = λ [0  M] [λφ]        (scipy.linalg.eig),
 
-  after the Fan–Lin–Van Dooren scaling λ = γμ, γ = √(‖K‖/‖M‖), which balances the
-  coefficient norms (K ~ 1e8 and M ~ 1e1 here) and keeps the linearisation backward stable.
+  after a symmetric diagonal equilibration of the pencil (every coordinate made
+  dimensionally alike, see `equilibration`) and the Fan–Lin–Van Dooren scaling λ = γμ,
+  γ = √(‖K‖/‖M‖), which balances the coefficient norms and keeps the linearisation
+  backward stable.
+
+When K is positive definite (a stable equilibrium) the reversed problems, in 1/λ, are
+solved instead: dense methods deliver eigenvalues to ε times the largest one, so the
+lowest frequencies — the ones wanted — come out to relative accuracy only that way.
 
 Only eigenvalues with a positive imaginary part are returned (one per ± pair of an
 undamped gyroscopic system; a real pair ±a, a divergence, is returned once as a > 0
@@ -61,19 +68,50 @@ def _select(lams, X, K, G, M, n_modes):
     return QuadraticEigenSolution(freq, lams, X, be)
 
 
+def equilibration(K, M):
+    """D = diag(|K_ii|)^(-1/2) (M_ii where K_ii = 0): with x = D y every coordinate of the
+    scaled pencil has the same physical dimension, so its spectrum is computed identically
+    in any unit system (translations and rotations/gradients otherwise differ by L²)."""
+    d = np.abs(np.diag(K))
+    d = np.where(d > 0, d, np.abs(np.diag(M)))
+    return 1.0 / np.sqrt(np.where(d > 0, d, 1.0))
+
+
 def solve_quadratic(K, G, M, n_modes=None, method="dense", sigma=0.0):
-    """Eigenpairs of (K + λG + λ²M)φ = 0 (see module doc); n_modes lowest if given."""
+    """Eigenpairs of (K + λG + λ²M)φ = 0 (see module doc); n_modes lowest if given.
+
+    The pencil is first equilibrated (D K D, D G D, D M D, see `equilibration`); vectors
+    and backward errors are returned for the original problem."""
     K = np.asarray(K, dtype=float)
     M = np.asarray(M, dtype=float)
+    D = equilibration(K, M)
+    Ks, Ms = D[:, None] * K * D[None, :], D[:, None] * M * D[None, :]
+    Gs = None if G is None else D[:, None] * np.asarray(G, dtype=float) * D[None, :]
+    sol = _solve_scaled(Ks, Gs, Ms, n_modes, method, sigma)
+    X = D[:, None] * sol.vectors
+    X = X / np.linalg.norm(X, axis=0)
+    be = np.array([backward_error(K, G, M, l, X[:, i]) for i, l in enumerate(sol.eigenvalues)])
+    return QuadraticEigenSolution(sol.frequencies, sol.eigenvalues, X, be)
+
+
+def _solve_scaled(K, G, M, n_modes, method, sigma):
     n = K.shape[0]
+    try:
+        cK = scipy.linalg.cho_factor(K)        # stable state: K positive definite
+    except np.linalg.LinAlgError:
+        cK = None
     if G is None:
-        if method == "dense" or n_modes is None:
-            w2, X = scipy.linalg.eigh(K, M)
+        if cK is not None:
+            # reversed problem M x = μ K x, μ = 1/ω²: the wanted (small) ω² are the largest μ,
+            # which Householder/QR methods deliver to relative accuracy (the direct K x = ω² M x
+            # only to ε·ω²_max, and ω²_max/ω²_min ~ 1e10 for these elements)
+            sub = None if (method == "dense" or n_modes is None) else [max(n - n_modes, 0), n - 1]
+            mu, X = scipy.linalg.eigh(M, K, subset_by_index=sub)
+            w2 = 1.0 / mu
         else:
-            w2, X = scipy.linalg.eigh(K, M, subset_by_index=[0, min(n_modes, n) - 1])
+            w2, X = scipy.linalg.eigh(K, M)
         lams = np.where(w2 >= 0, 1j * np.sqrt(np.abs(w2)), np.sqrt(np.abs(w2)) + 0j)
         return _select(lams, X.astype(complex), K, None, M, n_modes)
-    G = np.asarray(G, dtype=float)
     if method == "dense":
         nK, nM, nG = np.linalg.norm(K), np.linalg.norm(M), np.linalg.norm(G)
         gamma = np.sqrt(nK / nM)
@@ -82,9 +120,15 @@ def solve_quadratic(K, G, M, n_modes=None, method="dense", sigma=0.0):
         I, Z = np.eye(n), np.zeros((n, n))
         A = np.block([[Z, I], [-Ks, -Gs]])
         B = np.block([[I, Z], [Z, Ms]])
-        mu, Zv = scipy.linalg.eig(A, B)
-        ok = np.isfinite(mu)
-        lams = gamma * mu[ok]
+        if cK is not None:
+            # reversed pencil B z = μ A z, μ = 1/λ, for the same reason as above
+            mu, Zv = scipy.linalg.eig(B, A)
+            ok = np.isfinite(mu) & (mu != 0)
+            lams = gamma / mu[ok]
+        else:
+            mu, Zv = scipy.linalg.eig(A, B)
+            ok = np.isfinite(mu)
+            lams = gamma * mu[ok]
         return _select(lams, Zv[:n, ok], K, G, M, n_modes)
     if method == "shift_invert":
         if n_modes is None:
@@ -101,8 +145,10 @@ def solve_quadratic(K, G, M, n_modes=None, method="dense", sigma=0.0):
             return np.concatenate([a, x + sigma * a])
 
         op = scipy.sparse.linalg.LinearOperator((2 * n, 2 * n), matvec=matvec, dtype=float)
-        v0 = np.ones(2 * n)
-        theta, Zv = scipy.sparse.linalg.eigs(op, k=k, which="LM", tol=0.0, v0=v0, maxiter=100 * n)
+        v0 = np.ones(2 * n)                                  # deterministic start
+        ncv = min(2 * n, max(2 * k + 1, 40))
+        theta, Zv = scipy.sparse.linalg.eigs(op, k=k, which="LM", tol=1e-14, v0=v0, ncv=ncv,
+                                             maxiter=100 * n)
         lams = sigma + 1.0 / theta
         return _select(lams, Zv[:n], K, G, M, n_modes)
     raise ValueError(f"unknown method {method!r}")

@@ -27,7 +27,7 @@ the energy is written once.  Elements: Lagrange of order p (default 2) on equisp
 nodes, u and c interpolated alike; the stored energy is integrated with p Gauss points
 (reduced: standard cure of shear locking for equal-order interpolation), inertia and
 centrifugal terms with p + 1.  Paper configuration: 72 DOFs = 12 free nodes × 6,
-i.e. 6 quadratic elements (`GEBT.paper_configuration()`).
+here 4 cubic elements (`GEBT.paper_configuration()`).
 """
 import numpy as np
 
@@ -53,47 +53,63 @@ def lagrange_1d(order, x):
 
 
 # -- Wiener–Milenkovic kinematics (generic: arrays or jets) --------------------
-def wm_rotation(c):
-    """R(c) = 1 + [2c₀ c̃ + 2 c̃c̃]/(4 − c₀)², c₀ = 2 − cᵀc/8."""
+_sp = jet.sum_products
+
+
+def _wm_parts(c):
     c0 = 2.0 - jet.dot(c, c) / 8.0
     C = jet.skew(c)
-    CC = jet.matmul(C, C)
-    inv = 1.0 / ((4.0 - c0) * (4.0 - c0))
-    return [[(1.0 if i == j else 0.0) + (2.0 * c0 * C[i][j] + 2.0 * CC[i][j]) * inv
-             for j in range(3)] for i in range(3)]
-
-
-def wm_rotation_derivative(c, dc):
-    """Directional derivative R′ = dR(c)[dc] of wm_rotation (exact: quotient rule)."""
-    c0 = 2.0 - jet.dot(c, c) / 8.0
-    dc0 = -jet.dot(c, dc) / 4.0
-    C, dC = jet.skew(c), jet.skew(dc)
-    CC = jet.matmul(C, C)
-    dCC = jet.matmul(dC, C)
-    CdC = jet.matmul(C, dC)
     d = 4.0 - c0
     inv = 1.0 / (d * d)
+    num = [[_sp(((2.0 * c0, C[i][j]), (2.0, CC_ij))) for j, CC_ij in enumerate(row)]
+           for i, row in enumerate(jet.matmul(C, C))]
+    return c0, C, d, inv, num
+
+
+def wm_rotation_minus_identity(c):
+    """R(c) − 1 = [2c₀ c̃ + 2 c̃c̃]/(4 − c₀)², evaluated without the cancellation 1 − 1."""
+    _, _, _, inv, num = _wm_parts(c)
+    return [[_sp(((num[i][j], inv),)) for j in range(3)] for i in range(3)]
+
+
+def wm_rotation(c):
+    """R(c) = 1 + [2c₀ c̃ + 2 c̃c̃]/(4 − c₀)², c₀ = 2 − cᵀc/8."""
+    Rm1 = wm_rotation_minus_identity(c)
+    return [[(1.0 if i == j else 0.0) + Rm1[i][j] for j in range(3)] for i in range(3)]
+
+
+def wm_rotation_derivative(c, dc, parts=None):
+    """Directional derivative R′ = dR(c)[dc] of wm_rotation (exact: quotient rule)."""
+    c0, C, d, inv, num = parts or _wm_parts(c)
+    dc0 = -jet.dot(c, dc) / 4.0
+    dC = jet.skew(dc)
+    dCC = jet.matmul(dC, C)
+    CdC = jet.matmul(C, dC)
     dinv = 2.0 * dc0 * inv / d           # d/ds (4 − c₀)^(−2) = 2 c₀′ (4 − c₀)^(−3)
     out = []
     for i in range(3):
         row = []
         for j in range(3):
-            num = 2.0 * c0 * C[i][j] + 2.0 * CC[i][j]
-            dnum = 2.0 * dc0 * C[i][j] + 2.0 * c0 * dC[i][j] + 2.0 * (dCC[i][j] + CdC[i][j])
-            row.append(dnum * inv + num * dinv)
+            dnum = _sp(((2.0 * dc0, C[i][j]), (2.0 * c0, dC[i][j]), (2.0, dCC[i][j]),
+                        (2.0, CdC[i][j])))
+            row.append(_sp(((dnum, inv), (num[i][j], dinv))))
         out.append(row)
     return out
 
 
-def material_curvature(c, dc):
+def material_curvature(c, dc, parts=None):
     """κ with κ̃ = Rᵀ R′ (material frame), eq. (9)/(16)."""
-    R = wm_rotation(c)
-    return jet.axial(jet.matmul(jet.transpose(R), wm_rotation_derivative(c, dc)))
+    parts = parts or _wm_parts(c)
+    _, _, _, inv, num = parts
+    R = [[(1.0 if i == j else 0.0) + _sp(((num[i][j], inv),)) for j in range(3)] for i in range(3)]
+    return jet.axial(jet.matmul(jet.transpose(R), wm_rotation_derivative(c, dc, parts)))
 
 
 def material_tangent(c):
     """H(c) with ω* = H(c) ċ, ω̃* = RᵀṘ (columns: material curvature for unit rates)."""
-    cols = [material_curvature(c, [1.0 * (k == j) for k in range(3)]) for j in range(3)]
+    parts = _wm_parts(c)
+    unit = [[1.0 if k == j else 0.0 for k in range(3)] for j in range(3)]
+    cols = [material_curvature(c, unit[j], parts) for j in range(3)]
     return [[cols[j][i] for j in range(3)] for i in range(3)]
 
 
@@ -111,8 +127,11 @@ class GEBT(BeamModel):
 
     @staticmethod
     def paper_configuration():
-        """Options of the paper's 72-DOF model: 6 quadratic elements, 13 nodes, root clamped."""
-        return dict(elements=6, order=2)
+        """The paper's 72-DOF model (12 free nodes × 6): 4 cubic elements, 13 nodes, root clamped.
+
+        The paper does not say which 72-DOF mesh; 6 quadratic elements also give 72 DOFs
+        (and all 33 cells within 0.16 %), cubic is the more accurate of the two."""
+        return dict(elements=4, order=3)
 
     def _setup(self, order=2, strain_points=None, inertia_points=None):
         self.order = int(order)
@@ -187,10 +206,10 @@ class GEBT(BeamModel):
     # -- energies ------------------------------------------------------------
     def strain_energy_density(self, up, c, cp):
         """½ [Γ; κ]ᵀ C* [Γ; κ] with Γ = Rᵀ(E₁ + u′) − E₁, κ̃ = RᵀR′, eqs. (16), (27)."""
-        R = wm_rotation(c)
-        RT = jet.transpose(R)
-        e1 = jet.matvec(RT, [1.0 + up[0], up[1], up[2]])
-        strain = [e1[0] - 1.0, e1[1], e1[2]] + material_curvature(c, cp)
+        # Γ = Rᵀ(E₁ + u′) − E₁ = u′ + (R − 1)ᵀ(E₁ + u′): no 1 − 1 cancellation
+        Rm1T = jet.transpose(wm_rotation_minus_identity(c))
+        dG = jet.matvec(Rm1T, [1.0 + up[0], up[1], up[2]])
+        strain = [up[i] + dG[i] for i in range(3)] + material_curvature(c, cp)
         W = 0.0
         for i in range(6):
             for j in range(6):
@@ -203,8 +222,7 @@ class GEBT(BeamModel):
         Om = omega * self.omega_axis
         P = np.dot(Om, Om) * np.eye(3) - np.outer(Om, Om)     # Ω̃ᵀΩ̃
         X = [s - self.axis_point[0], -self.axis_point[1] + 0.0 * s, -self.axis_point[2] + 0.0 * s]
-        R = wm_rotation(c)
-        Rm1 = [[R[i][j] - (1.0 if i == j else 0.0) for j in range(3)] for i in range(3)]
+        Rm1 = wm_rotation_minus_identity(c)
         OxX = jet.cross(list(Om), X)
         Oxu = jet.cross(list(Om), u)
         T = self.m * jet.dot(OxX, Oxu)                                  # load, translation
@@ -218,24 +236,36 @@ class GEBT(BeamModel):
                               if P[i, j] != 0.0 and self.JA[k, k] != 0.0)
         return T
 
-    def _potential_jets(self, q, omega):
+    @staticmethod
+    def _pull_back(B, w, g, h):
+        """Element gradient Σ_q w Bᵀg and Hessian Σ_q w BᵀhB from quadrature-point jets."""
+        E, Q, nv = g.shape
+        Bw = (B * w[:, None, None]).reshape(Q * nv, -1)                 # (Q·nv, nloc)
+        re = g.reshape(E, Q * nv) @ Bw
+        if h is None:
+            return re, None
+        hB = np.matmul(h, B[None])                                     # (E, Q, nv, nloc)
+        ke = np.swapaxes(Bw, 0, 1)[None] @ hB.reshape(E, Q * nv, -1)
+        return re, ke
+
+    def _potential_jets(self, q, omega, hessian=True):
         """Element gradient and Hessian of Π − T₀ (E, nloc), (E, nloc, nloc)."""
         xe = self._element_dofs(q)
         zs = np.einsum("qvn,en->eqv", self.Bs, xe)
-        v = jet.variables(zs)
+        v = jet.variables(zs, hessian)
         W = self.strain_energy_density(v[0:3], v[3:6], v[6:9])
-        re = np.einsum("eqv,qvn,q->en", W.g, self.Bs, self.ws)
-        ke = np.einsum("eqvw,qvn,qwm,q->enm", W.h, self.Bs, self.Bs, self.ws)
+        re, ke = self._pull_back(self.Bs, self.ws, W.g, W.h)
         if omega != 0.0:
             zm = np.einsum("qvn,en->eqv", self.Bm, xe)
-            v = jet.variables(zm)
+            v = jet.variables(zm, hessian)
             T0 = self.centrifugal_energy_density(v[0:3], v[3:6], self.sm, omega)
-            re = re - np.einsum("eqv,qvn,q->en", T0.g, self.Bm, self.wm)
-            ke = ke - np.einsum("eqvw,qvn,qwm,q->enm", T0.h, self.Bm, self.Bm, self.wm)
+            rc, kc = self._pull_back(self.Bm, self.wm, T0.g, T0.h)
+            re = re - rc
+            ke = None if ke is None else ke - kc
         return re, ke
 
     def residual(self, q, omega):
-        re, _ = self._potential_jets(np.asarray(q, dtype=float), float(omega))
+        re, _ = self._potential_jets(np.asarray(q, dtype=float), float(omega), hessian=False)
         return self._assemble_vector(re)
 
     def tangent(self, q, omega):

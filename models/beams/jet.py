@@ -11,12 +11,16 @@ Plain numbers and numpy arrays mix freely with jets.
 
 Vectors and 3×3 matrices are Python lists of scalars (jets or arrays), so that
 the same kinematics code runs on plain arrays (for mass matrices) and on jets
-(for residuals and tangents).
+(for residuals and tangents).  The Python float 0.0 marks a structural zero (e.g. the
+diagonal of a skew matrix); the list helpers skip products with it.
+
+A jet built with `variables(x, hessian=False)` carries no Hessian (h is None): half the
+work when only the gradient (a residual) is wanted.
 """
 import numpy as np
 
 __all__ = ["Jet", "variables", "value", "gradient", "hessian",
-           "dot", "cross", "skew", "axial", "matmul", "transpose", "matvec"]
+           "dot", "cross", "skew", "axial", "matmul", "transpose", "matvec", "sum_products"]
 
 
 class Jet:
@@ -30,13 +34,14 @@ class Jet:
     # -- arithmetic -------------------------------------------------------
     def __add__(self, other):
         if isinstance(other, Jet):
-            return Jet(self.v + other.v, self.g + other.g, self.h + other.h)
+            h = None if self.h is None or other.h is None else self.h + other.h
+            return Jet(self.v + other.v, self.g + other.g, h)
         return Jet(self.v + other, self.g, self.h)
 
     __radd__ = __add__
 
     def __neg__(self):
-        return Jet(-self.v, -self.g, -self.h)
+        return Jet(-self.v, -self.g, None if self.h is None else -self.h)
 
     def __sub__(self, other):
         return self + (-other)
@@ -49,11 +54,13 @@ class Jet:
             a, b = self, other
             v = a.v * b.v
             g = a.g * _e1(b.v) + _e1(a.v) * b.g
+            if a.h is None or b.h is None:
+                return Jet(v, g, None)
             gg = a.g[..., :, None] * b.g[..., None, :]
             h = a.h * _e2(b.v) + _e2(a.v) * b.h + gg + np.swapaxes(gg, -1, -2)
             return Jet(v, g, h)
         c = np.asarray(other)
-        return Jet(self.v * c, self.g * _e1(c), self.h * _e2(c))
+        return Jet(self.v * c, self.g * _e1(c), None if self.h is None else self.h * _e2(c))
 
     __rmul__ = __mul__
 
@@ -61,6 +68,8 @@ class Jet:
         """1/v with d(1/v) = −dv/v², d²(1/v) = −d²v/v² + 2 dv dv/v³."""
         inv = 1.0 / self.v
         g = -self.g * _e1(inv * inv)
+        if self.h is None:
+            return Jet(inv, g, None)
         h = (-self.h * _e2(inv * inv)
              + 2.0 * self.g[..., :, None] * self.g[..., None, :] * _e2(inv ** 3))
         return Jet(inv, g, h)
@@ -76,7 +85,8 @@ class Jet:
     def sum(self, axis):
         """Sum over value axis `axis` (an axis of the value shape S)."""
         ax = axis if axis >= 0 else np.ndim(self.v) + axis
-        return Jet(self.v.sum(axis=ax), self.g.sum(axis=ax), self.h.sum(axis=ax))
+        return Jet(self.v.sum(axis=ax), self.g.sum(axis=ax),
+                   None if self.h is None else self.h.sum(axis=ax))
 
 
 def _e1(a):
@@ -87,7 +97,7 @@ def _e2(a):
     return np.asarray(a)[..., None, None]
 
 
-def variables(x):
+def variables(x, hessian=True):
     """Jets of the components of x (shape S + (n,)) as independent variables: a list of n jets."""
     x = np.asarray(x, dtype=float)
     n = x.shape[-1]
@@ -96,7 +106,7 @@ def variables(x):
     for i in range(n):
         g = np.zeros(shape + (n,))
         g[..., i] = 1.0
-        out.append(Jet(x[..., i], g, np.zeros(shape + (n, n))))
+        out.append(Jet(x[..., i], g, np.zeros(shape + (n, n)) if hessian else None))
     return out
 
 
@@ -113,16 +123,33 @@ def hessian(a, n, shape):
 
 
 # -- 3-vectors and 3x3 matrices as nested lists of scalars -------------------
+def _is_zero(a):
+    return isinstance(a, float) and a == 0.0
+
+
+def sum_products(pairs):
+    """Σ a·b over pairs, skipping structural zeros (returns 0.0 if nothing is left)."""
+    out = 0.0
+    for a, b in pairs:
+        if _is_zero(a) or _is_zero(b):
+            continue
+        p = a * b
+        out = p if _is_zero(out) else out + p
+    return out
+
+
 def dot(a, b):
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    return sum_products(zip(a, b))
 
 
 def cross(a, b):
-    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    return [sum_products(((a[1], b[2]), (-1.0 * a[2] if not _is_zero(a[2]) else 0.0, b[1]))),
+            sum_products(((a[2], b[0]), (-1.0 * a[0] if not _is_zero(a[0]) else 0.0, b[2]))),
+            sum_products(((a[0], b[1]), (-1.0 * a[1] if not _is_zero(a[1]) else 0.0, b[0])))]
 
 
 def skew(a):
-    """ã with ã b = a × b."""
+    """ã with ã b = a × b (structural zeros on the diagonal)."""
     z = 0.0
     return [[z, -a[2], a[1]], [a[2], z, -a[0]], [-a[1], a[0], z]]
 
@@ -133,7 +160,7 @@ def axial(W):
 
 
 def matmul(A, B):
-    return [[A[i][0] * B[0][j] + A[i][1] * B[1][j] + A[i][2] * B[2][j] for j in range(3)]
+    return [[sum_products((A[i][k], B[k][j]) for k in range(3)) for j in range(3)]
             for i in range(3)]
 
 
@@ -142,4 +169,4 @@ def transpose(A):
 
 
 def matvec(A, b):
-    return [A[i][0] * b[0] + A[i][1] * b[1] + A[i][2] * b[2] for i in range(3)]
+    return [sum_products((A[i][k], b[k]) for k in range(3)) for i in range(3)]

@@ -1,0 +1,65 @@
+"""ANCF plate, general continuum mechanics approach (Section 4.2, (47)–(48), (66)–(67)) [Mikkola & Shabana 2003].
+
+The 48-DOF element: four nodes A(0,0), B(l,0), C(l,w), D(0,w) in the (x, y) mid-plane,
+each with r, r_x, r_y, r_z (12 coordinates); position bicubic-Hermite in (ξ, η) without
+twist coordinates, linear in z through r_z (bilinear in ξ, η).  Green–Lagrange strain and
+St Venant–Kirchhoff with ν over the volume, as the continuum beam.  One element across
+the width, `elements` along the span; the blade's section is centred (y ∈ [−w/2, w/2],
+η = y/w + ½), the same geometry as the beam models.  Root constraints (63) at both root
+nodes: r, r_y|x, r_y|z, r_z|x.
+
+Quadrature default (5, 7, 3) along (ξ, η, ζ): the energy density is a polynomial of
+degree 8 in ξ, 12 in η and 4 in ζ for every state — integrated exactly.
+"""
+import numpy as np
+
+from .ancf import ANCFModel, StrainTerm, green_lagrange_forms, isotropic_voigt, _tensor_points
+from .ancf import plate_shape_functions, root_fixed_entries, slope_fixed_entries
+from .base import gauss_legendre
+
+
+class ANCFPlate(ANCFModel):
+    name = "ancf_plate"
+
+    def _options(self, quadrature=(5, 7, 3)):
+        self.quadrature = tuple(int(n) for n in quadrature)
+
+    def _mesh(self):
+        ne, w = self.elements, self.width
+        self.le = self.length / ne
+        i = np.repeat(np.arange(ne + 1), 2)
+        j = np.tile([0, 1], ne + 1)
+        nodes = np.column_stack([i * self.le, (j - 0.5) * w, np.zeros(i.size)])  # node 2i + j
+        e = np.arange(ne)[:, None]
+        A, B, C, D = 2 * e, 2 * (e + 1), 2 * (e + 1) + 1, 2 * e + 1
+        slots = np.hstack([4 * n + np.arange(4) for n in (A, B, C, D)])
+        fixed = []
+        for n in (0, 1):                          # both root nodes, (63)
+            fixed += root_fixed_entries(n)
+            if self.root_constraints == "clamped":
+                fixed += slope_fixed_entries(n)
+        return nodes, slots, fixed
+
+    def _points(self, nx, ny, nz):
+        h = self.thickness
+        (xi, eta, z), wq = _tensor_points(gauss_legendre(nx), gauss_legendre(ny),
+                                          gauss_legendre(nz, -h / 2, h / 2))
+        return xi, eta, z, wq * self.le * self.width
+
+    def _mass_quadrature(self):
+        """Exact for ∫ρSₖSₗ: 4 × 4 × 2 points (degrees 6, 6, 2)."""
+        xi, eta, z, wq = self._points(4, 4, 2)
+        S = plate_shape_functions(self.le, self.width, xi, eta, z)
+        ry, rz = gauss_legendre(4), gauss_legendre(2, -self.thickness / 2, self.thickness / 2)
+        info = {"shape": (4, 8), "y": (eta - 0.5) * self.width, "z": z,
+                "w_section": np.outer(ry[1] * self.width, rz[1]).ravel(),
+                "w_span": gauss_legendre(4)[1] * self.le}
+        return S, wq, info
+
+    def _terms(self):
+        xi, eta, z, wq = self._points(*self.quadrature)
+        D = np.stack([plate_shape_functions(self.le, self.width, xi, eta, z, *d)
+                      for d in ((1, 0, 0), (0, 1, 0), (0, 0, 1))], axis=1)
+        Q, c = green_lagrange_forms()
+        return [StrainTerm(D, Q, c, np.eye(3),
+                           C=isotropic_voigt(self.youngs_modulus, self.poisson_ratio), w=wq)]

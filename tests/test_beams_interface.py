@@ -1,0 +1,193 @@
+"""rotblade.models.beams: the model interface, its invariants and the meaning of Effects.
+
+Every number asserted here says where it comes from: the paper (Maqueda, Bauchau &
+Shabana 2007, "the paper"), an identity of the formulation, or an invariance.
+"""
+import numpy as np
+import pytest
+
+from rotblade.models.beams import MODELS, Effects, pick_families
+from rotblade.models.beams.dense_eigen import solve_quadratic
+from rotblade.models.beams.paper import BLADE, OMEGA0
+from rotblade.models.beams.study import fast_solver, paper_model
+
+NAMES = tuple(MODELS)
+SMALL = dict(length=2.0, width=0.2, thickness=0.05, density=2699.23,
+             youngs_modulus=7.27777e10, poisson_ratio=0.3)
+
+
+def small_model(name, **kw):
+    kw.setdefault("elements", 2 if name == "ancf_plate" else 3)
+    if name == "gebt":
+        kw.setdefault("order", 2)
+    return MODELS[name](**SMALL, **kw)
+
+
+def lowest(model, omega, n=6):
+    return np.array([m.frequency for m in model.modes(omega, n_modes=n, solver=fast_solver)])
+
+
+def test_dof_counts():
+    # paper Sec. 6: "the total number of degrees of freedom of the system is 126 and 252
+    # for the beam and plate models" (10 elements); GEBT "has 72 degrees of freedom"
+    for name in ("ancf_continuum", "ancf_elastic_line", "ancf_elastic_line_hr"):
+        assert paper_model(name).ndofs == 126
+    assert paper_model("ancf_plate").ndofs == 252
+    assert paper_model("gebt").ndofs == 72                     # 12 free nodes x 6
+    assert paper_model("gebt", elements=6, order=2).ndofs == 72
+
+
+@pytest.mark.parametrize("name", NAMES)
+@pytest.mark.parametrize("spin_softening", [True, False])
+def test_tangent_is_derivative_of_residual(name, spin_softening):
+    # central differences at a random state, general axis and axis point: error O(h²)
+    model = small_model(name, omega_axis=(1.0, 2.0, 3.0), axis_point=(-0.5, 0.1, 0.2),
+                        effects=Effects(spin_softening=spin_softening))
+    rng = np.random.default_rng(7)
+    q = 0.05 * rng.standard_normal(model.ndofs)         # finite rotations ~0.05–0.15 rad in GEBT
+    d = rng.standard_normal(model.ndofs)
+    omega, h = 30.0, 1e-6
+    Kd = model.tangent(q, omega) @ d
+    fd = (model.residual(q + h * d, omega) - model.residual(q - h * d, omega)) / (2 * h)
+    assert np.linalg.norm(fd - Kd) <= 1e-7 * np.linalg.norm(Kd)
+    K = model.tangent(q, omega)
+    assert np.allclose(K, K.T, rtol=0, atol=1e-12 * np.abs(K).max())   # Hessian of a potential
+
+
+@pytest.mark.parametrize("name", ["ancf_continuum", "ancf_elastic_line", "ancf_elastic_line_hr",
+                                  "ancf_plate"])
+def test_elastic_residual_is_gradient_of_strain_energy(name):
+    # (34)/(40): Q_e = −∂W/∂e; at ω = 0 the residual is ∂W/∂q_i
+    model = small_model(name)
+    rng = np.random.default_rng(3)
+    q, d, h = 0.01 * rng.standard_normal(model.ndofs), rng.standard_normal(model.ndofs), 1e-6
+    dW = (model.strain_energy(q + h * d) - model.strain_energy(q - h * d)) / (2 * h)
+    assert dW == pytest.approx(model.residual(q, 0.0) @ d, rel=1e-6)
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_gyroscopic_skew_and_mass_spd(name):
+    model = paper_model(name, elements=4 if name != "gebt" else 2)
+    q = model.equilibrium(OMEGA0)
+    K, G, M = model.operators(OMEGA0, q)
+    assert np.abs(G + G.T).max() == 0.0 or np.abs(G + G.T).max() <= 1e-14 * np.abs(G).max()
+    assert np.allclose(M, M.T, rtol=0, atol=1e-14 * np.abs(M).max())
+    assert np.linalg.eigvalsh(M).min() > 0.0                      # M positive definite
+    assert np.allclose(K, K.T, rtol=0, atol=1e-12 * np.abs(K).max())
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_no_coriolis_means_no_G(name):
+    model = paper_model(name, elements=2, effects=Effects(coriolis=False))
+    assert model.operators(OMEGA0, model.equilibrium(OMEGA0))[1] is None
+    model = paper_model(name, elements=2)
+    assert model.operators(0.0, model.reference_state())[1] is None   # ω = 0: no G either
+    assert model.operators(OMEGA0, model.reference_state())[1] is not None
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_no_newton_at_rest_and_without_stiffening(name):
+    model = paper_model(name, elements=2)
+    calls = []
+    original = model.residual
+    model.residual = lambda q, omega: calls.append(omega) or original(q, omega)
+    q = model.equilibrium(0.0)
+    assert model.newton_iterations == 0 and calls == []            # ω = 0: no Newton at all
+    assert np.array_equal(q, model.reference_state())
+    model = paper_model(name, elements=2, effects=Effects(centrifugal_stiffening=False))
+    model.residual = lambda q, omega: calls.append(omega) or original(q, omega)
+    assert np.array_equal(model.equilibrium(OMEGA0), model.reference_state())
+    assert model.newton_iterations == 0 and calls == []
+    model = paper_model(name, elements=2, effects=Effects(geometric_nonlinearity=False))
+    model.equilibrium(OMEGA0)
+    assert model.newton_iterations == 1                            # one linear solve
+
+
+def test_without_centrifugal_stiffening_flap_stays_at_rest_value():
+    # spin softening acts in the plane of rotation only (P = Ω̃ᵀΩ̃ = ω² diag(1,1,0) for Ω ∥ z),
+    # so without the prestress the flap frequency stays at its ω = 0 value (Table 2, row 0.0)
+    model = paper_model("gebt", effects=Effects(centrifugal_stiffening=False))
+    f0 = pick_families(model.modes(0.0, solver=fast_solver))["flap1"].frequency
+    fr = [m for m in model.modes(OMEGA0, solver=fast_solver) if m.family == "flap"][0].frequency
+    assert fr == pytest.approx(f0, rel=2e-3)
+    assert f0 == pytest.approx(2.64, rel=5e-3)                      # Table 2, GEBT column, 0.0 ω0
+
+
+@pytest.mark.parametrize("name", ["gebt", "ancf_continuum", "ancf_plate"])
+def test_spin_softening_lowers_lag_by_omega_squared(name):
+    # first-order perturbation: dropping ½∫ρ|Ω×u|² adds Ω² M_P to K, so the in-plane lag mode
+    # gains Δω² = Ω² φᴴM_Pφ/φᴴMφ ≈ Ω² (its kinetic energy lies in the plane of rotation)
+    on = paper_model(name, effects=Effects(coriolis=False))
+    off = paper_model(name, effects=Effects(coriolis=False, spin_softening=False))
+    lag = [pick_families(m.modes(OMEGA0, solver=fast_solver))["lag1"].frequency for m in (on, off)]
+    assert (lag[1] ** 2 - lag[0] ** 2) / OMEGA0 ** 2 == pytest.approx(1.0, abs=5e-3)
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_poisson_false_is_nu_zero(name):
+    a = lowest(paper_model(name, elements=3, poisson_ratio=0.0), 0.5 * OMEGA0)
+    b = lowest(paper_model(name, elements=3, effects=Effects(poisson=False)), 0.5 * OMEGA0)
+    assert np.allclose(a, b, rtol=1e-12, atol=0)
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_reversing_the_spin_gives_the_same_frequencies(name):
+    # Ω → −Ω: centrifugal terms are even in Ω, G is odd; the spectrum of K + λG + λ²M is unchanged
+    a = lowest(paper_model(name, elements=3, omega_axis=(0.0, 0.0, 1.0)), 0.7 * OMEGA0)
+    b = lowest(paper_model(name, elements=3, omega_axis=(0.0, 0.0, -1.0)), 0.7 * OMEGA0)
+    assert np.allclose(a, b, rtol=1e-9, atol=0)
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_units_invariance_mm_tonne_s(name):
+    # the same blade in mm, tonne, s: ρ [t/mm³] = 1e-12 ρ [kg/m³], E [MPa] = 1e-6 E [Pa];
+    # frequencies in rad/s must agree (nothing in the models assumes a unit scale)
+    n = 3
+    si = paper_model(name, elements=n)
+    mm = paper_model(name, elements=n, length=1e3 * BLADE["length"], width=1e3 * BLADE["width"],
+                     thickness=1e3 * BLADE["thickness"], density=1e-12 * BLADE["density"],
+                     youngs_modulus=1e-6 * BLADE["youngs_modulus"],
+                     **({"axis_point": (0.0, -1e3 * BLADE["width"] / 2, 0.0)}
+                        if name == "ancf_plate" else {}))
+    for omega in (0.0, 0.7 * OMEGA0):
+        assert np.allclose(lowest(si, omega), lowest(mm, omega), rtol=1e-8, atol=0)
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_energy_shares_sum_to_at_most_one(name):
+    model = paper_model(name, elements=4 if name != "gebt" else 2)
+    for mode in model.modes(0.6 * OMEGA0, n_modes=6, solver=fast_solver):
+        s = sum(mode.shares.values())
+        assert 0.0 < s <= 1.0 + 1e-12
+        assert mode.family in ("flap", "lag", "torsion", "axial")
+    fams = [m.family for m in model.modes(0.0, n_modes=3, solver=fast_solver)]
+    # at rest, ordered: flap1 (2.64), flap2 (16.55), lag1 (26.34) — Table 5, GEBT column
+    assert fams == ["flap", "flap", "lag"]
+
+
+def test_shift_invert_equals_dense():
+    # the fast path of the tables is the same linearisation, solved for the lowest pairs only
+    model = paper_model("ancf_continuum", elements=5)
+    q = model.equilibrium(OMEGA0)
+    K, G, M = model.operators(OMEGA0, q)
+    dense = solve_quadratic(K, G, M, 6)
+    fast = solve_quadratic(K, G, M, 6, method="shift_invert")
+    assert np.allclose(dense.frequencies, fast.frequencies, rtol=1e-10, atol=0)
+    assert dense.backward_errors.max() < 1e-14          # QZ: backward stable
+    # ARPACK stops at tol = 1e-14 relative to the Ritz values of (A − σB)⁻¹B; mapped back
+    # to the quadratic problem that is a backward error of order 1e-13
+    assert fast.backward_errors.max() < 1e-12
+    undamped = solve_quadratic(K, None, M, 6)
+    sym = np.sqrt(np.linalg.eigvals(np.linalg.solve(M, K)).real)
+    assert np.allclose(undamped.frequencies, np.sort(sym)[:6], rtol=1e-9)
+
+
+def test_quadratic_solver_on_a_gyroscopic_pair():
+    # 2-DOF rotating-frame oscillator: ẍ − 2Ωẏ + (k − Ω²)x = 0, ÿ + 2Ωẋ + (k − Ω²)y = 0
+    # has frequencies √k ± Ω exactly (shaft in rotating coordinates)
+    k, Om = 9.0, 0.5
+    K = (k - Om ** 2) * np.eye(2)
+    G = 2 * Om * np.array([[0.0, -1.0], [1.0, 0.0]])
+    sol = solve_quadratic(K, G, np.eye(2))
+    assert np.allclose(sol.frequencies, [3.0 - Om, 3.0 + Om], rtol=1e-14)
+    assert sol.backward_errors.max() < 1e-15
