@@ -154,6 +154,10 @@ class Solid3D:
     def save_state(self):
         return self.x.copy()
 
+    def scale_state(self, factor):
+        self.x.scale(factor)
+        compat.scatter_forward(self.u)
+
     def restore_state(self, state):
         if state is None:
             self.reset()

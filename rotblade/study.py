@@ -79,6 +79,9 @@ class Study:
         effects = self.scene.effects
         t0 = time.perf_counter()
         if effects.needs_equilibrium(omega):
+            if previous_omega:
+                # predictor: the equilibrium displacement grows as Ω² to first order
+                model.scale_state((omega / previous_omega) ** 2)
             if hasattr(model, "solve_equilibrium"):           # numpy models own their Newton
                 eq = model.solve_equilibrium(omega)
             elif effects.geometric_nonlinearity:
