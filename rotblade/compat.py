@@ -37,6 +37,18 @@ def versions():
     }
 
 
+def ufl_vector_element(cell, degree, dim=3, family="Lagrange"):
+    """A vector Lagrange element for abstract UFL meshes (tests of forms/ without a dolfinx mesh).
+
+    UFL 2022 (dolfinx 0.5) has ufl.VectorElement; UFL 2024 (dolfinx 0.9) takes basix.ufl elements.
+    """
+    try:
+        import basix.ufl
+        return basix.ufl.element(family, cell, degree, shape=(dim,))
+    except ImportError:
+        return ufl.VectorElement(family, getattr(ufl, cell), degree, dim=dim)
+
+
 def box_mesh(comm, corners, cells):
     """A hexahedral box mesh."""
     return dolfinx.mesh.create_box(comm, [np.asarray(c, dtype=float) for c in corners],

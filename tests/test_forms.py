@@ -9,9 +9,9 @@ import rotblade.forms as forms_pkg
 
 
 def _setup():
-    cell = ufl.hexahedron
-    mesh = ufl.Mesh(ufl.VectorElement("Lagrange", cell, 1))
-    V = ufl.FunctionSpace(mesh, ufl.VectorElement("Lagrange", cell, 2))
+    from rotblade.compat import ufl_vector_element
+    mesh = ufl.Mesh(ufl_vector_element("hexahedron", 1))
+    V = ufl.FunctionSpace(mesh, ufl_vector_element("hexahedron", 2))
     u, v = ufl.Coefficient(V), ufl.Coefficient(V)
     du, w = ufl.TestFunction(V), ufl.TrialFunction(V)
     X = ufl.SpatialCoordinate(mesh)
