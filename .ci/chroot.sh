@@ -1,4 +1,5 @@
 #!/bin/bash
+# shellcheck disable=SC2317  # functions inside the { } block are called, shellcheck cannot tell
 # Debian release chroots for rotblade's CI (used by .ci/run; usable by hand).
 #
 #   .ci/chroot.sh build REL            build $CACHE/chroot-REL unless a complete one is there
@@ -18,6 +19,9 @@
 # they are invisible outside and vanish even if this script is killed; the trap unmounts
 # them in any case.
 set -eu
+# The whole script is one { ... } block: bash parses it completely before running
+# it, so editing or replacing this file during a run cannot derail the run.
+{
 
 CACHE=${ROTBLADE_CI_CACHE:-/var/cache/rotblade}
 MIRROR=${ROTBLADE_CI_MIRROR:-http://deb.debian.org/debian}
@@ -200,5 +204,7 @@ case "$cmd" in
     shell) check_rel "${1:-}"; with_lock "$1" do_run "$1" /bin/bash -l;;
     path)  check_rel "${1:-}"; root_of "$1"; echo;;
     _ns_run) ns_run "$@";;   # internal: already inside unshare, lock held by the parent
-    *) sed -n '2,19p' "$0" >&2; exit 2;;
+    *) sed -n '3,20p' "$0" >&2; exit 2;;
 esac
+exit
+}
