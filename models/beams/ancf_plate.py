@@ -8,8 +8,10 @@ the width, `elements` along the span; the blade's section is centred (y ∈ [−
 η = y/w + ½), the same geometry as the beam models.  Root constraints (63) at both root
 nodes: r, r_y|x, r_y|z, r_z|x.
 
-Quadrature default (5, 7, 3) along (ξ, η, ζ): the energy density is a polynomial of
-degree 8 in ξ, 12 in η and 4 in ζ for every state — integrated exactly.
+Quadrature default (7, 7, 3) along (ξ, η, ζ): r,x has degrees (2, 3, 1) in (ξ, η, z),
+r,y (3, 2, 1) and r,z (1, 1, 0), so the Green–Lagrange strains reach degree 6 in ξ and η
+and the energy density degree 12 in ξ and η and 4 in z for every state — integrated
+exactly (a test checks that more points change nothing).
 """
 import numpy as np
 
@@ -21,7 +23,7 @@ from .base import gauss_legendre
 class ANCFPlate(ANCFModel):
     name = "ancf_plate"
 
-    def _options(self, quadrature=(5, 7, 3)):
+    def _options(self, quadrature=(7, 7, 3)):
         self.quadrature = tuple(int(n) for n in quadrature)
 
     def _mesh(self):

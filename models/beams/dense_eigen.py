@@ -147,8 +147,15 @@ def _solve_scaled(K, G, M, n_modes, method, sigma):
         op = scipy.sparse.linalg.LinearOperator((2 * n, 2 * n), matvec=matvec, dtype=float)
         v0 = np.ones(2 * n)                                  # deterministic start
         ncv = min(2 * n, max(2 * k + 1, 40))
-        theta, Zv = scipy.sparse.linalg.eigs(op, k=k, which="LM", tol=1e-14, v0=v0, ncv=ncv,
-                                             maxiter=100 * n)
+        try:
+            theta, Zv = scipy.sparse.linalg.eigs(op, k=k, which="LM", tol=1e-14, v0=v0, ncv=ncv,
+                                                 maxiter=2000)
+        except scipy.sparse.linalg.ArpackNoConvergence as exc:
+            # ARPACK may report "no convergence" with all k pairs converged (a conjugate pair
+            # split at the k-th value); accept converged pairs, else solve densely
+            theta, Zv = exc.eigenvalues, exc.eigenvectors
+            if theta.size < 2 * n_modes:
+                return _solve_scaled(K, G, M, n_modes, "dense", sigma)
         lams = sigma + 1.0 / theta
         return _select(lams, Zv[:n], K, G, M, n_modes)
     raise ValueError(f"unknown method {method!r}")

@@ -76,3 +76,35 @@ def paper_value(table, speed_fraction, model):
     """The published value of one cell of Tables 2–4."""
     row = SPEED_FRACTIONS.index(round(float(speed_fraction), 1))
     return TABLES[table][row][MODELS.index(model)]
+
+
+def column(table, model):
+    """The 11 published values of one column of Tables 2–4."""
+    j = MODELS.index(model)
+    return [row[j] for row in TABLES[table]]
+
+
+def leave_one_out_deviation(values, fractions=SPEED_FRACTIONS):
+    """Relative deviation of each frequency from the smooth progression of the others.
+
+    ω² is nearly linear in Ω² (Southwell: ω² = ω₀² + K Ω²), so each cell is compared with
+    the cubic in Ω² through the 4 nearest other cells, fitted to ω².  A misprint breaks
+    the smooth progression: its deviation stands out against the column's others, which
+    reflect only the 2-decimal rounding.  Returns a list, one per cell."""
+    import numpy as np
+    f = np.asarray(fractions, dtype=float)
+    v = np.asarray(values, dtype=float)
+    out = []
+    for k in range(f.size):
+        others = np.delete(np.arange(f.size), k)
+        near = others[np.argsort(np.abs(f[others] - f[k]), kind="stable")[:4]]
+        c = np.polyfit(f[near] ** 2, v[near] ** 2, 3)
+        out.append(float(np.sqrt(np.polyval(c, f[k] ** 2)) / v[k] - 1.0))
+    return out
+
+
+# Cells judged by computation (TABLES_NOTES.md): misprints with the value the column's
+# smooth progression (and the model) gives, and cells the stated model does not produce.
+MISPRINTS = {
+    ("table3", 0.9, "ancf_continuum"): 64.51,   # printed 65.51: one digit; computed 64.512
+}
