@@ -21,9 +21,15 @@ FRACTIONS = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]
 
 
 def study(poisson):
-    from conftest import flap_lag, paper_scene, run_study
+    """The default scene (scenes/maqueda2007.toml, its solid3d model) with ν on or off."""
+    import tomllib
+    from conftest import flap_lag, run_study
+    raw = tomllib.loads((HERE.parent / "scenes" / "maqueda2007.toml").read_text())
+    raw["effects"]["poisson"] = poisson
+    raw["rotation"]["speed_fractions"] = FRACTIONS
+    raw["model"] = [m for m in raw["model"] if m["type"] == "solid3d"]
     t0 = time.perf_counter()
-    st = run_study(paper_scene(effects={"poisson": poisson}, rotation={"speed_fractions": FRACTIONS}))
+    st = run_study(raw)
     assert not st.failures, st.failures
     return [flap_lag(s.modes) for s in st.runs[0].speeds], time.perf_counter() - t0, st.runs[0]
 
