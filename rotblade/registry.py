@@ -28,11 +28,90 @@ def _build_solid3d(spec, scene, comm):
                    name=spec.name, **spec.options)
 
 
+class BeamDriver:
+    """A numpy beam model (rotblade.models.beams) seen through the study's model interface.
+
+    The beam models live in the blade's own frame (x span, y width, z thickness); the
+    scene's rotation axis and point are brought into that frame here.  Their equilibrium
+    is their own Newton (numpy); their K, G, M go to the same SLEPc solve as the solid's.
+    """
+
+    def __init__(self, spec, scene):
+        import numpy as np
+        from rotblade.models import beams
+        self.name, self.kind = spec.name, spec.type
+        blade, rot = scene.blade, scene.rotation
+        Q = blade.frame()
+        opts = dict(spec.options)
+        elements = opts.pop("resolution", 10)
+        effects = beams.Effects(**{f: getattr(scene.effects, f) for f in beams.Effects.__dataclass_fields__})
+        self.model = beams.MODELS[spec.type](
+            blade.length, blade.width, blade.thickness, scene.material.density,
+            scene.material.youngs_modulus, scene.material.poisson_ratio,
+            omega_axis=Q.T @ np.asarray(rot.axis, dtype=float),
+            axis_point=Q.T @ (np.asarray(rot.point, dtype=float) - np.asarray(blade.root, dtype=float)),
+            elements=elements, effects=effects, **opts)
+        self.q_ref = self.model.reference_state()
+        self.q = self.q_ref.copy()
+
+    @property
+    def ndofs(self):
+        return self.model.ndofs
+
+    def reset(self):
+        self.q = self.q_ref.copy()
+
+    def save_state(self):
+        return self.q.copy()
+
+    def restore_state(self, state):
+        self.q = self.q_ref.copy() if state is None else state.copy()
+
+    def scale_state(self, factor):
+        self.q = self.q_ref + factor * (self.q - self.q_ref)
+
+    def solve_equilibrium(self, omega):
+        import time
+        from types import SimpleNamespace
+        t0 = time.perf_counter()
+        try:
+            self.q = self.model.equilibrium(omega, q0=self.q)
+        except Exception as e:        # the model's own Newton: report it like SNES failures
+            from rotblade.solvers.equilibrium import EquilibriumError
+            raise EquilibriumError(str(e)) from None
+        r = self.model.residual(self.q, omega)
+        return SimpleNamespace(converged=True, reason="NEWTON_CONVERGED", method="newton (numpy)",
+                               iterations=self.model.newton_iterations, residual_norm=float(abs(r).max()),
+                               seconds=time.perf_counter() - t0)
+
+    def operators(self, omega):
+        return self.model.operators(omega, self.q)
+
+    def modal_energy_shares(self, vector):
+        return self.model.modal_energy_shares(vector, self.q)
+
+
+def _build_beam(spec, scene, comm):
+    return BeamDriver(spec, scene)
+
+
+_BEAM_OPTIONS = {"resolution": integer(1)}
+
 MODEL_TYPES = {
     "solid3d": ModelType(
         options={"degree": integer(1), "resolution": cells3, "quadrature_degree": integer(1)},
         build=_build_solid3d,
         description="3D St Venant-Kirchhoff solid, Lagrange hexahedra (UFL/dolfinx)"),
+    "gebt": ModelType(options={**_BEAM_OPTIONS, "order": integer(1)}, build=_build_beam,
+                      description="geometrically exact beam, Lagrange elements of the given order (numpy)"),
+    "ancf_continuum": ModelType(options=dict(_BEAM_OPTIONS), build=_build_beam,
+                                description="ANCF beam, continuum mechanics (numpy)"),
+    "ancf_elastic_line": ModelType(options=dict(_BEAM_OPTIONS), build=_build_beam,
+                                   description="ANCF beam, elastic line (numpy)"),
+    "ancf_elastic_line_hr": ModelType(options=dict(_BEAM_OPTIONS), build=_build_beam,
+                                      description="ANCF beam, elastic line + Hellinger-Reissner (numpy)"),
+    "ancf_plate": ModelType(options=dict(_BEAM_OPTIONS), build=_build_beam,
+                            description="ANCF plate, continuum mechanics (numpy)"),
 }
 
 

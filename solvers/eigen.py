@@ -227,7 +227,7 @@ def rayleigh_refine(modeset, K, G, M, stiffness_quadratic=None):
                 roots = [(-g + s * np.sqrt(disc)) / m for s in (1.0, -1.0)]
                 w = min(roots, key=lambda r: abs(r - mode.eigenvalue.imag))
                 if w > 0:
-                    mode.eigenvalue = complex(0.0, w)
+                    mode.eigenvalue = complex(mode.eigenvalue.real, w)   # the solver's real part is reported
         # residual P(λ)x = re + i im, with λ = α + iβ
         al, be = mode.eigenvalue.real, mode.eigenvalue.imag
         c2, s2 = al * al - be * be, 2 * al * be
