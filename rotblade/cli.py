@@ -46,6 +46,9 @@ def _parser():
     run.add_argument("scene", nargs="?", help="TOML scene file")
     run.add_argument("--out", help="output directory (default: the scene's [output] directory)")
     run.add_argument("--quiet", action="store_true", help="no progress, no table")
+    tab = sub.add_parser("tables", help="reproduce Tables 2-5 of Maqueda, Bauchau & Shabana (2007)")
+    tab.add_argument("--out", default="out", help="output directory for tables.csv and tables.md")
+    tab.add_argument("--quiet", action="store_true", help="no table on the terminal")
     return p
 
 
@@ -55,7 +58,41 @@ def main(argv=None):
     args = _parser().parse_args(own)
     if args.command == "run":
         return run(args, petsc_args)
+    if args.command == "tables":
+        return tables(args, petsc_args)
     return 2
+
+
+TABLES_COLUMNS = ("table", "mode", "speed_fraction", "model", "computed_rad_s", "paper_rad_s", "diff_percent")
+
+
+def tables(args, petsc_args):
+    """Every cell of Tables 2-5 beside the paper's value: DIR/tables.csv and DIR/tables.md."""
+    import csv
+    import io
+    from rotblade import report
+    from rotblade.models.beams import study
+    from rotblade.solvers.options import command_line_options
+    t0 = time.perf_counter()
+    timings = {}
+    with command_line_options(petsc_args):
+        rows = study.compute_cells(timings=timings)
+    seconds = time.perf_counter() - t0
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(TABLES_COLUMNS)
+    for r in rows:
+        w.writerow([repr(x) if isinstance(x, float) else x for x in r])
+    out = Path(args.out)
+    md = study.markdown(rows)
+    report.atomic_write(out / "tables.csv", buf.getvalue())
+    report.atomic_write(out / "tables.md", md + "\n")
+    if not args.quiet:
+        print(md)
+        print(f"\nTables 2-5: {len(rows)} cells in {seconds:.2f} s "
+              f"({', '.join(f'{k} {v:.2f} s' for k, v in timings.items())}); "
+              f"wrote {out / 'tables.csv'} and {out / 'tables.md'}")
+    return 0
 
 
 def _error(msg):
