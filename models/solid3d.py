@@ -190,15 +190,22 @@ class Solid3D:
         self._count("stiffness_quadratic")
         return self.comm.allreduce(compat.assemble_scalar(a), op=MPI.SUM)
 
-    # -- naming modes ---------------------------------------------------------------------
-    def _labelling_data(self):
-        if not hasattr(self, "_label_data"):
+    # -- naming and following modes -------------------------------------------------------
+    def lumped_mass(self):
+        """Row sums of M on the owned dofs: nodal masses, per component (zero on the clamped rows)."""
+        if not hasattr(self, "_lumped"):
             M = self._mats.get("mass") or self._matrix("mass", 0.0)
             ones, rowsum = M.createVecs()
             ones.set(1.0)
             M.mult(ones, rowsum)
+            self._lumped = rowsum.getArray(readonly=True).copy()
+            ones.destroy(), rowsum.destroy()
+        return self._lumped
+
+    def _labelling_data(self):
+        if not hasattr(self, "_label_data"):
             pts = compat.owned_dof_coordinates(self.V)
-            wts = rowsum.getArray(readonly=True).reshape(-1, 3)[:, 0].copy()
+            wts = self.lumped_mass().reshape(-1, 3)[:, 0]
             pts = np.concatenate(self.comm.allgather(pts))
             wts = np.concatenate(self.comm.allgather(wts))
             self._label_data = (pts, wts, labelling_frame(self.blade, self.rotation))
@@ -209,6 +216,10 @@ class Solid3D:
         pts, wts, frame = self._labelling_data()
         U = np.concatenate(self.comm.allgather(np.asarray(vector).reshape(-1, 3)))
         return section_energy_shares(pts, U, wts, frame)
+
+    def mode_inner(self, x, y):
+        """xᴴWy with W the lumped mass: the weight of the MAC between modes (collective)."""
+        return self.comm.allreduce(np.vdot(x, self.lumped_mass() * y), op=MPI.SUM)
 
     def label(self, vector):
         return label_from_shares(self.modal_energy_shares(vector))

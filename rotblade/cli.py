@@ -138,11 +138,14 @@ def _run_scene(scene, args, comm, compat, report, petsc_options):
     study.run()
     write(study)
     if rank0:
+        report.write_campbell(study, out)
+    if rank0:
         if not args.quiet:
             if sys.stderr.isatty():
                 print(file=sys.stderr)
             report.print_table(study, sys.stdout)
-            print(f"\nwrote {out / 'frequencies.csv'} and {out / 'results.json'}")
+            print(f"\nwrote {out / 'frequencies.csv'}, {out / 'results.json'}, {out / 'campbell.csv'} "
+                  f"and the Campbell diagrams {out / 'campbell*.png'}")
         for f in study.failures:
             _error(f"{f.model} at Ω = {f.omega:.6g} rad/s failed: {f.error}")
     return 1 if study.failures else 0

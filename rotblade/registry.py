@@ -90,6 +90,11 @@ class BeamDriver:
     def modal_energy_shares(self, vector):
         return self.model.modal_energy_shares(vector, self.q)
 
+    def mode_inner(self, x, y):
+        """xᴴMy: the weight of the MAC between modes."""
+        import numpy as np
+        return np.vdot(x, self.model.mass_matrix(self.q) @ y)
+
 
 def _build_beam(spec, scene, comm):
     return BeamDriver(spec, scene)

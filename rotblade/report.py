@@ -95,3 +95,82 @@ def print_table(study, file):
                 print(f"{s.omega:13.5g} {m['mode']:4d}  {m['label']:<8} {m['label_share']:5.2f}  "
                       f"{m['frequency_rad_s']:12.5f} {m['frequency_hz']:10.5f}  "
                       f"{m['backward_error']:12.2e}  {m['real_part']:10.2e}{flag}", file=file)
+
+
+CAMPBELL_COLUMNS = ("model", "branch", "label", "omega", "frequency_rad_s", "frequency_hz", "mac_to_previous")
+FAMILY_COLOURS = {"flap": "tab:blue", "lag": "tab:red", "torsion": "tab:green", "axial": "tab:purple"}
+
+
+def campbell_csv(runs):
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(CAMPBELL_COLUMNS)
+    for run in runs:
+        for b in run.branches:
+            for p in b["points"]:
+                mac = "" if p["mac_to_previous"] is None else repr(p["mac_to_previous"])
+                w.writerow([run.name, b["branch"], b["label"], repr(p["omega"]), repr(p["frequency_rad_s"]),
+                            repr(p["frequency_rad_s"] / (2 * 3.141592653589793)), mac])
+    return buf.getvalue()
+
+
+def campbell_figure(runs, title, excitation_orders=4):
+    """Frequency against Ω: branches coloured by family, 1P…nP excitation lines. One axes per call."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7, 5))
+    styles = ["-", "--", ":", "-."]
+    omegas = [p["omega"] for r in runs for b in r.branches for p in b["points"]]
+    fmax = max([p["frequency_rad_s"] for r in runs for b in r.branches for p in b["points"]] + [1.0])
+    wmax = max(omegas + [1.0])
+    for k in range(1, excitation_orders + 1):
+        ax.plot([0, wmax], [0, k * wmax], color="0.75", lw=0.8, zorder=0)
+        if k * wmax < 1.05 * fmax:
+            ax.annotate(f"{k}P", (wmax, k * wmax), fontsize=8, color="0.4", xytext=(2, 0),
+                        textcoords="offset points")
+        else:
+            ax.annotate(f"{k}P", (1.05 * fmax / k, 1.05 * fmax), fontsize=8, color="0.4")
+    seen = set()
+    for i, run in enumerate(runs):
+        for b in run.branches:
+            x = [p["omega"] for p in b["points"]]
+            y = [p["frequency_rad_s"] for p in b["points"]]
+            key = (run.name, b["label"])
+            label = (f"{run.name}: {b['label']}" if len(runs) > 1 else b["label"]) if key not in seen else None
+            seen.add(key)
+            ax.plot(x, y, styles[i % len(styles)], marker="o", ms=3, color=FAMILY_COLOURS.get(b["label"], "k"),
+                    label=label)
+            for om in b["low_mac_at_omega"]:
+                j = x.index(om)
+                ax.plot(x[j], y[j], "kx", ms=7)
+    ax.set_xlim(0, wmax * 1.08)
+    ax.set_ylim(0, fmax * 1.08)
+    ax.set_xlabel("rotor speed Ω [rad/s]")
+    ax.set_ylabel("frequency in the rotating frame ω [rad/s]")
+    sec = ax.secondary_yaxis("right", functions=(lambda w: w / (2 * 3.141592653589793),
+                                                 lambda f: f * 2 * 3.141592653589793))
+    sec.set_ylabel("frequency [Hz]")
+    ax.set_title(title + "   (x: MAC < 0.9, crossing or veering)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8, loc="upper left")
+    fig.tight_layout()
+    return fig
+
+
+def write_campbell(study, out_dir):
+    """campbell.csv and one PNG per model (campbell_<model>.png) plus campbell.png overlaying the models."""
+    out = Path(out_dir)
+    atomic_write(out / "campbell.csv", campbell_csv(study.runs))
+    runs = [r for r in study.runs if r.branches]
+    if not runs or len(study.scene.rotation.speeds) < 2:
+        return
+    import matplotlib.pyplot as plt
+    figures = [(f"campbell_{r.name}.png", [r], f"{r.name}") for r in runs]
+    figures.append(("campbell.png", runs, study.scene.title))
+    for name, rs, title in figures:
+        fig = campbell_figure(rs, title)
+        tmp = out / f".{name}.tmp.png"
+        fig.savefig(tmp, dpi=110)
+        plt.close(fig)
+        os.replace(tmp, out / name)

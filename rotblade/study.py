@@ -13,6 +13,7 @@ from petsc4py import PETSc
 from rotblade import registry
 from rotblade.solvers.eigen import EigenSolveError, solve_modes
 from rotblade.solvers.equilibrium import EquilibriumError, EquilibriumSolver, solve_linear
+from rotblade.solvers.sweep import track
 
 
 @dataclass
@@ -34,6 +35,7 @@ class ModelRun:
     options: dict
     setup_seconds: float
     speeds: list = field(default_factory=list)
+    branches: list = field(default_factory=list)    # Campbell branches (solvers.sweep.track)
 
 
 class Study:
@@ -57,12 +59,14 @@ class Study:
             run = ModelRun(spec.name, spec.type, model.ndofs, dict(spec.options), time.perf_counter() - t0)
             self.runs.append(run)
             good_state, good_omega = None, None
+            steps = []                       # (vectors, shares) per speed, for mode tracking
             for omega in scene.rotation.speeds:
                 self.on_progress(index=done + 1, total=n_total, model=spec.name, omega=omega,
                                  elapsed=time.perf_counter() - t_start)
                 result = SpeedResult(spec.name, omega)
                 try:
-                    self._solve_speed(model, omega, good_omega, result)
+                    vectors = self._solve_speed(model, omega, good_omega, result)
+                    steps.append((vectors, [m["energy_shares"] for m in result.modes]))
                     good_state, good_omega = model.save_state(), omega
                 except (EquilibriumError, EigenSolveError, PETSc.Error, ArithmeticError,
                         RuntimeError, ValueError) as e:
@@ -70,10 +74,27 @@ class Study:
                     if isinstance(e, PETSc.Error):
                         result.error += " | " + traceback.format_exc().strip().splitlines()[-1]
                     model.restore_state(good_state)
+                    steps.append(None)
                 run.speeds.append(result)
                 done += 1
                 self.on_speed_done(self)
+            run.branches = self._branches(run, steps, model)
+            self.on_speed_done(self)
         return self
+
+    @staticmethod
+    def _branches(run, steps, model):
+        """Follow the modes across the speeds (MAC + Hungarian assignment) into Campbell branches."""
+        out = []
+        for b in track(steps, model.mode_inner):
+            pts = []
+            for k, j, mac in b.points:
+                s = run.speeds[k]
+                pts.append({"omega": s.omega, "mode": j + 1, "frequency_rad_s": s.modes[j]["frequency_rad_s"],
+                            "mac_to_previous": mac})
+            out.append({"branch": b.id + 1, "label": b.label, "label_share": b.share, "points": pts,
+                        "low_mac_at_omega": [run.speeds[k].omega for k in b.flags]})
+        return out
 
     def _solve_speed(self, model, omega, previous_omega, result):
         effects = self.scene.effects
@@ -113,3 +134,4 @@ class Study:
         t4 = time.perf_counter()
         result.seconds = {"equilibrium": t1 - t0, "operators": t2 - t1, "eigen": t3 - t2,
                           "labels": t4 - t3, "total": t4 - t0}
+        return [mode.vector for mode in modeset.modes]

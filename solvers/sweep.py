@@ -1,0 +1,85 @@
+"""Speed sweeps: following modes across Ω (Campbell diagrams).
+
+Modes at consecutive speeds are paired by the modal assurance criterion
+
+    MAC(a, b) = |aᴴWb|² / ((aᴴWa)(bᴴWb))      (W: the model's mass-like weight)
+
+with an optimal assignment (Hungarian algorithm, scipy.optimize.linear_sum_assignment)
+maximising the total MAC.  A pair with MAC ≥ CONTINUE continues its branch; a lower one
+ends the old branch and starts a new one (a mode left or entered the computed window).
+Pairs with CONTINUE ≤ MAC < WARN are flagged: two modes crossed or veered there, so the
+branch identity is uncertain.  Each branch is labelled by the family with the largest
+mean kinetic-energy share along it.
+"""
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+CONTINUE = 0.5
+WARN = 0.9
+
+
+@dataclass
+class Branch:
+    id: int
+    points: list = field(default_factory=list)     # (speed index, mode index, mac_to_previous or None)
+    label: str = ""
+    share: float = 0.0
+    flags: list = field(default_factory=list)      # speed indices where 0.5 <= MAC < 0.9
+
+
+def mac_matrix(A, B, inner):
+    """MAC between the columns of A and B; inner(x, y) = xᴴWy (collective for distributed vectors)."""
+    na = np.array([inner(a, a).real for a in A])
+    nb = np.array([inner(b, b).real for b in B])
+    C = np.array([[abs(inner(a, b)) ** 2 for b in B] for a in A])
+    return C / np.outer(na, nb)
+
+
+def track(steps, inner, continue_mac=CONTINUE, warn_mac=WARN):
+    """Branches through `steps`, a list of (vectors, shares) per speed (None for a failed speed).
+
+    vectors: list of mode vectors; shares: list of {family: share} dicts of those modes.
+    Returns the list of Branch.
+    """
+    branches, open_ = [], {}          # open_: mode index at the last good step -> branch
+    prev = None
+    for k, step in enumerate(steps):
+        if step is None:
+            continue
+        vectors, shares = step
+        if prev is None:
+            for j in range(len(vectors)):
+                b = Branch(len(branches), [(k, j, None)])
+                branches.append(b)
+                open_[j] = b
+        else:
+            C = mac_matrix(prev, vectors, inner)
+            rows, cols = linear_sum_assignment(-C)
+            new_open = {}
+            for i, j in zip(rows, cols):
+                mac = float(C[i, j])
+                if mac >= continue_mac and i in open_:
+                    b = open_[i]
+                    b.points.append((k, j, mac))
+                    if mac < warn_mac:
+                        b.flags.append(k)
+                else:
+                    b = Branch(len(branches), [(k, j, None)])
+                    branches.append(b)
+                new_open[j] = b
+            for j in set(range(len(vectors))) - set(cols):
+                b = Branch(len(branches), [(k, j, None)])
+                branches.append(b)
+                new_open[j] = b
+            open_ = new_open
+        prev = vectors
+        for j, b in open_.items():
+            b._shares = getattr(b, "_shares", []) + [shares[j]]
+    for b in branches:
+        mean = {f: np.mean([s[f] for s in b._shares]) for f in b._shares[0]}
+        b.label = max(mean, key=mean.get)
+        b.share = float(mean[b.label])
+        del b._shares
+    return branches
