@@ -28,7 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .base import BeamModel
+from .base import BeamModel, gauss_legendre
 
 
 def isotropic_voigt(E, nu):
@@ -390,7 +390,6 @@ class ANCFBeamModel(ANCFModel):
 
     def _mass_quadrature(self):
         """Exact for ∫ρSₖSₗ: 4 points along ξ (degree 6), 2 × 2 over the section (degree 2)."""
-        from .base import gauss_legendre
         h, w = self.thickness, self.width
         rx = gauss_legendre(4)
         ry = gauss_legendre(2, -w / 2, w / 2)

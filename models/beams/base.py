@@ -20,7 +20,6 @@ import abc
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
 
 FAMILIES = ("axial", "lag", "flap", "torsion")
 
@@ -274,11 +273,3 @@ def pick_families(modes, wanted=(("flap", 1), ("flap", 2), ("lag", 1))):
                               f"ask for more modes")
         out[f"{fam}{k}"] = hits[k - 1]
     return out
-
-
-def solve_spd(A, b):
-    """Solve with a symmetric matrix (Cholesky when positive definite, LU otherwise)."""
-    try:
-        return scipy.linalg.cho_solve(scipy.linalg.cho_factor(A), b)
-    except np.linalg.LinAlgError:
-        return np.linalg.solve(A, b)

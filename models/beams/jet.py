@@ -19,7 +19,7 @@ work when only the gradient (a residual) is wanted.
 """
 import numpy as np
 
-__all__ = ["Jet", "variables", "value", "gradient", "hessian",
+__all__ = ["Jet", "variables", "gradient",
            "dot", "cross", "skew", "axial", "matmul", "transpose", "matvec", "sum_products"]
 
 
@@ -110,16 +110,8 @@ def variables(x, hessian=True):
     return out
 
 
-def value(a):
-    return a.v if isinstance(a, Jet) else np.asarray(a)
-
-
 def gradient(a, n, shape):
     return a.g if isinstance(a, Jet) else np.zeros(tuple(shape) + (n,))
-
-
-def hessian(a, n, shape):
-    return a.h if isinstance(a, Jet) else np.zeros(tuple(shape) + (n, n))
 
 
 # -- 3-vectors and 3x3 matrices as nested lists of scalars -------------------

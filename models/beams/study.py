@@ -13,8 +13,6 @@ paper_rad_s, diff_percent); the CLI that writes tables.csv lives elsewhere.
 """
 import time
 
-import numpy as np
-
 from . import MODELS as MODEL_CLASSES
 from . import paper
 from .base import Effects, pick_families
