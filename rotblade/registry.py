@@ -44,13 +44,12 @@ class BeamDriver:
         Q = blade.frame()
         opts = dict(spec.options)
         elements = opts.pop("resolution", 10)
-        effects = beams.Effects(**{f: getattr(scene.effects, f) for f in beams.Effects.__dataclass_fields__})
         self.model = beams.MODELS[spec.type](
             blade.length, blade.width, blade.thickness, scene.material.density,
             scene.material.youngs_modulus, scene.material.poisson_ratio,
             omega_axis=Q.T @ np.asarray(rot.axis, dtype=float),
             axis_point=Q.T @ (np.asarray(rot.point, dtype=float) - np.asarray(blade.root, dtype=float)),
-            elements=elements, effects=effects, **opts)
+            elements=elements, effects=scene.effects, **opts)
         self.q_ref = self.model.reference_state()
         self.q = self.q_ref.copy()
 

@@ -89,11 +89,28 @@ class Mode:
 @dataclass
 class ModeSet:
     modes: list
-    solver: str                      # "EPS" or "PEP"
+    solver: str                      # "EPS", "PEP" or "dense"
     options: dict = field(default_factory=dict)
     iterations: int = 0
     nconv: int = 0
     seconds: float = 0.0
+
+    @property
+    def frequencies(self):
+        return np.array([m.frequency_rad_s for m in self.modes])
+
+    @property
+    def vectors(self):
+        """Mode vectors as columns."""
+        return np.column_stack([m.vector for m in self.modes])
+
+    @property
+    def backward_errors(self):
+        return np.array([m.backward_error for m in self.modes])
+
+
+#: numpy operators up to this size take the dense path (scipy), larger ones go to SLEPc
+DENSE_MAX = 2000
 
 
 def as_petsc(A, comm=PETSc.COMM_SELF):
@@ -111,29 +128,52 @@ def _local(v):
     return v.getArray(readonly=True).copy()
 
 
-def solve_modes(K, M, G=None, nmodes=6, stiffness_quadratic=None, refine=True):
+def solve_modes(K, M, G=None, nmodes=6, stiffness_quadratic=None, refine=True, method="auto"):
     """The `nmodes` eigenpairs of (K + λG + λ²M)φ = 0 nearest λ = 0 with Im λ ≥ 0.
 
     K, G, M: PETSc matrices (assembled, Dirichlet rows 1 in K and 0 in G, M) or
-    dense/sparse numpy matrices.  G None selects EPS, else PEP.  With `refine`, each
+    dense/sparse numpy matrices.  G None selects EPS, else PEP.  numpy operators of at
+    most DENSE_MAX rows take the dense path (solvers.dense, scipy) unless method="slepc";
+    method="dense" forces it.  With `refine`, each
     eigenvalue is replaced by the Rayleigh functional of its vector (see rayleigh_refine;
     `stiffness_quadratic(v)` evaluates vᵀKv without cancellation when the model can)
     and its backward error is measured here; otherwise SLEPc's backward error is kept.
     A pair whose backward error exceeds BACKWARD_ERROR_LIMIT raises EigenSolveError.
     """
-    K, M, G = as_petsc(K), as_petsc(M), as_petsc(G)
     t0 = time.perf_counter()
+    numpy_input = not isinstance(K, PETSc.Mat)
+    if method == "dense" or (method == "auto" and numpy_input and K.shape[0] <= DENSE_MAX):
+        return _solve_dense(K, M, G, nmodes, t0)
+    K, M, G = as_petsc(K), as_petsc(M), as_petsc(G)
     solve = _solve_eps if G is None else _solve_pep
     result = solve(K, G, M, nmodes, slepc_errors=not refine)
     if refine:
         rayleigh_refine(result, K, G, M, stiffness_quadratic)
-    bad = [m for m in result.modes if not m.backward_error <= BACKWARD_ERROR_LIMIT]
-    if bad:
-        raise EigenSolveError(
-            f"SLEPc {result.solver}: {len(bad)} of {len(result.modes)} eigenpairs have a backward error above "
-            f"{BACKWARD_ERROR_LIMIT:g} (worst {max(m.backward_error for m in bad):.2e}): not eigenpairs")
+    _check(result.modes, "SLEPc " + result.solver)
     result.seconds = time.perf_counter() - t0
     return result
+
+
+def _solve_dense(K, M, G, nmodes, t0):
+    from .dense import solve_quadratic
+    toarray = lambda A: None if A is None else (A.toarray() if hasattr(A, "toarray") else np.asarray(A))
+    K, M, G = toarray(K), toarray(M), toarray(G)
+    method = "shift_invert" if 4 * nmodes < K.shape[0] else "dense"
+    sol = solve_quadratic(K, G, M, nmodes, method=method)
+    if len(sol.frequencies) < nmodes:
+        raise EigenSolveError(f"dense solver ({method}) delivered {len(sol.frequencies)} of {nmodes} eigenpairs")
+    modes = [Mode(complex(l), sol.vectors[:, i], float(sol.backward_errors[i]))
+             for i, l in enumerate(sol.eigenvalues)]
+    _check(modes, "dense")
+    return ModeSet(modes, "dense", {"method": method}, 1, len(modes), time.perf_counter() - t0)
+
+
+def _check(modes, solver):
+    bad = [m for m in modes if not m.backward_error <= BACKWARD_ERROR_LIMIT]
+    if bad:
+        raise EigenSolveError(
+            f"{solver}: {len(bad)} of {len(modes)} eigenpairs have a backward error above "
+            f"{BACKWARD_ERROR_LIMIT:g} (worst {max(m.backward_error for m in bad):.2e}): not eigenpairs")
 
 
 def _solve_eps(K, G, M, nmodes, slepc_errors):

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from rotblade.models.beams import MODELS, Effects, pick_families
-from rotblade.models.beams.dense_eigen import solve_quadratic
+from rotblade.solvers.dense import solve_quadratic
 from rotblade.models.beams.paper import BLADE, OMEGA0
 from rotblade.models.beams.study import fast_solver, paper_model
 

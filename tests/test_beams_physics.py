@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from rotblade.models.beams import MODELS, Effects, pick_families
-from rotblade.models.beams.dense_eigen import solve_quadratic
+from rotblade.solvers.dense import solve_quadratic
 from rotblade.models.beams.paper import BLADE
 from rotblade.models.beams.study import fast_solver, paper_model
 

@@ -21,25 +21,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rotblade.models.spec import Effects    # the scene's effects, shared with the 3D solid
+
 FAMILIES = ("axial", "lag", "flap", "torsion")
-
-
-@dataclass(frozen=True)
-class Effects:
-    """Physical effects; all on by default (same names and meaning as the 3D solid's).
-
-    centrifugal_stiffening  False: tangent at the undeformed state, no equilibrium solve at all
-    spin_softening          False: drop ½∫ρ|Ω×u|² from residual and tangent
-    coriolis                False: G is None (also when ω = 0)
-    geometric_nonlinearity  False: equilibrium = one linear solve with the small-strain stiffness;
-                            the tangent (initial stress included) is then evaluated at that state
-    poisson                 False: ν = 0
-    """
-    centrifugal_stiffening: bool = True
-    spin_softening: bool = True
-    coriolis: bool = True
-    geometric_nonlinearity: bool = True
-    poisson: bool = True
 
 
 class EquilibriumNotConverged(RuntimeError):
@@ -236,11 +220,11 @@ class BeamModel(abc.ABC):
         """Equilibrium, operators and the lowest n_modes modes at speed omega.
 
         `solver(K, G, M, n_modes)` returns an object with .frequencies, .vectors and
-        .backward_errors (default: dense_eigen.solve_quadratic).  Returns a list of
+        .backward_errors (default: rotblade.solvers.eigen.solve_modes).  Returns a list of
         `Mode`s, ascending in frequency.
         """
-        from .dense_eigen import solve_quadratic
-        solver = solver or solve_quadratic
+        from rotblade.solvers.eigen import solve_modes
+        solver = solver or (lambda K, G, M, n: solve_modes(K, M, G, nmodes=n))
         q_s = self.equilibrium(omega, q0=q0)
         K, G, M = self.operators(omega, q_s)
         sol = solver(K, G, M, n_modes)

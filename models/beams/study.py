@@ -16,7 +16,7 @@ import time
 from . import MODELS as MODEL_CLASSES
 from . import paper
 from .base import Effects, pick_families
-from .dense_eigen import solve_quadratic
+from rotblade.solvers.eigen import solve_modes
 
 N_MODES = 8     # lowest pairs computed per speed; flap1, flap2, lag1 are among the lowest 4
 
@@ -46,8 +46,9 @@ def paper_model(name, effects=Effects(), **overrides):
 
 
 def fast_solver(K, G, M, n_modes):
-    """Shift-invert (σ = 0) on the linearisation of dense_eigen: only the lowest pairs."""
-    return solve_quadratic(K, G, M, n_modes, method="shift_invert")
+    """The common eigen interface (rotblade.solvers.eigen.solve_modes), its dense path: shift-invert
+    (σ = 0) on the linearisation of solvers/dense.py, only the lowest pairs."""
+    return solve_modes(K, M, G, nmodes=n_modes, method="dense")
 
 
 def sweep(model, fractions=paper.SPEED_FRACTIONS, omega0=paper.OMEGA0, n_modes=N_MODES,

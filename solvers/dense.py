@@ -1,4 +1,4 @@
-"""Small eigen-solvers for (K + λG + λ²M)φ = 0 with numpy/scipy (no PETSc).
+"""The dense path of solvers.eigen.solve_modes: small (K + λG + λ²M)φ = 0 with numpy/scipy (no PETSc).
 
 `solve_quadratic(K, G, M)`:
   G is None → generalised symmetric problem Kφ = ω²Mφ (scipy.linalg.eigh; solved as
