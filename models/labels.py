@@ -1,36 +1,39 @@
-"""Naming modes: flap, lag, torsion or axial, from modal kinetic-energy shares.
+"""Naming and following modes from the rigid motion of the cross-sections.
 
-A continuum mode shape is decomposed section by section into the rigid motion
-of the cross-section (axial u_s, lag v, flap w, twist θ about the span, and the
-two section rotations that come with bending); the kinetic energy of each family
-relative to the mode's total kinetic energy is its share.  The largest share
-names the mode; the remainder is in-plane section deformation.
+A continuum mode shape is fitted section by section with the rigid motion of the
+cross-section: axial u_s, lag v, flap w, twist θ about the span, and the two section
+rotations b, c that come with bending (u_s ≈ a + b y + c z).  The kinetic energy of each
+family relative to the mode's total kinetic energy is its share; the largest names the
+mode (the remainder is in-plane deformation of the section).  The same fitted motion,
+mass-weighted and sampled at a few stations along the span, is the mode's *signature*:
+a short vector whose inner products approximate the mass inner products of the modes,
+so the MAC of two signatures follows a mode from one speed to the next (solvers/sweep.py)
+without keeping the full vectors.
 """
 import numpy as np
 
 FAMILIES = ("flap", "lag", "torsion", "axial")
+SIGNATURE_STATIONS = 41
 
 
-def section_energy_shares(points, displacement, weights, frame, n_layers=None):
-    """Kinetic-energy shares of a mode from its values at nodes.
+def section_fit(points, displacement, weights, frame):
+    """Per-section rigid motion of a mode from its nodal values.
 
     points       (n, 3) reference node coordinates (global)
     displacement (n, 3) complex nodal displacement (global components)
     weights      (n,)   nodal (lumped) masses
-    frame        (span, lag, flap) unit vectors; origin: the weighted centroid of each section
+    frame        (span, lag, flap) unit vectors; origin: each section's weighted centroid
+    Returns (total kinetic energy Σ m|u|², dict of per-section arrays).
     """
-    span, lag, flap = (np.asarray(e, dtype=float) for e in frame)
-    B = np.column_stack([span, lag, flap])
+    B = np.column_stack([np.asarray(e, dtype=float) for e in frame])
     X = np.asarray(points, dtype=float) @ B
     U = np.asarray(displacement) @ B
     m = np.asarray(weights, dtype=float)
     total = float(np.sum(m[:, None] * np.abs(U) ** 2))
-    energy = dict.fromkeys(FAMILIES, 0.0)
-    if total == 0.0:
-        return energy
     s = X[:, 0]
     L = np.ptp(s) or 1.0
-    key = np.round((s - s.min()) / L * 1e6).astype(np.int64)   # nodes of a layer share their span coordinate
+    key = np.round((s - s.min()) / L * 1e6).astype(np.int64)   # nodes of a section share their span coordinate
+    out = {k: [] for k in ("s", "m", "Iy", "Iz", "a", "b", "c", "v", "w", "theta")}
     for k in np.unique(key):
         i = key == k
         mi = m[i]
@@ -40,21 +43,46 @@ def section_energy_shares(points, displacement, weights, frame, n_layers=None):
         y = X[i, 1] - np.dot(mi, X[i, 1]) / msum
         z = X[i, 2] - np.dot(mi, X[i, 2]) / msum
         us, uy, uz = U[i, 0], U[i, 1], U[i, 2]
-        # axial: u_s ≈ a + b y + c z  (b, c: section rotations of lag and flap bending)
+        sw = np.sqrt(mi)
         A = np.column_stack([np.ones_like(y), y, z])
-        W = mi[:, None]
-        coef = np.linalg.lstsq(np.sqrt(W) * A, np.sqrt(mi) * us, rcond=None)[0]
-        a, b, c = coef
-        # in-plane rigid motion: u_y ≈ v − θ z,  u_z ≈ w + θ y
-        Ain = np.block([[np.ones_like(y)[:, None], np.zeros_like(y)[:, None], -z[:, None]],
-                        [np.zeros_like(y)[:, None], np.ones_like(y)[:, None], y[:, None]]])
-        win = np.sqrt(np.concatenate([mi, mi]))
+        a, b, c = np.linalg.lstsq(sw[:, None] * A, sw * us, rcond=None)[0]
+        one, zero = np.ones_like(y)[:, None], np.zeros_like(y)[:, None]
+        Ain = np.block([[one, zero, -z[:, None]], [zero, one, y[:, None]]])   # u_y ≈ v − θz, u_z ≈ w + θy
+        win = np.concatenate([sw, sw])
         v, w, th = np.linalg.lstsq(win[:, None] * Ain, win * np.concatenate([uy, uz]), rcond=None)[0]
-        energy["axial"] += msum * abs(a) ** 2
-        energy["lag"] += msum * abs(v) ** 2 + abs(b) ** 2 * np.dot(mi, y ** 2)
-        energy["flap"] += msum * abs(w) ** 2 + abs(c) ** 2 * np.dot(mi, z ** 2)
-        energy["torsion"] += abs(th) ** 2 * np.dot(mi, y ** 2 + z ** 2)
-    return {f: float(e / total) for f, e in energy.items()}
+        for name, val in (("s", s[i][0]), ("m", msum), ("Iy", np.dot(mi, y ** 2)), ("Iz", np.dot(mi, z ** 2)),
+                          ("a", a), ("b", b), ("c", c), ("v", v), ("w", w), ("theta", th)):
+            out[name].append(val)
+    return total, {k: np.array(v) for k, v in out.items()}
+
+
+def shares_from_fit(total, fit):
+    """Kinetic-energy share of each family."""
+    if total == 0.0 or fit["m"].size == 0:
+        return dict.fromkeys(FAMILIES, 0.0)
+    m, Iy, Iz = fit["m"], fit["Iy"], fit["Iz"]
+    energy = {
+        "axial": np.sum(m * np.abs(fit["a"]) ** 2),
+        "lag": np.sum(m * np.abs(fit["v"]) ** 2 + Iy * np.abs(fit["b"]) ** 2),
+        "flap": np.sum(m * np.abs(fit["w"]) ** 2 + Iz * np.abs(fit["c"]) ** 2),
+        "torsion": np.sum((Iy + Iz) * np.abs(fit["theta"]) ** 2),
+    }
+    return {f: float(energy[f] / total) for f in FAMILIES}
+
+
+def signature_from_fit(fit, stations=SIGNATURE_STATIONS):
+    """Mass-weighted section motion at ≤ `stations` sections, flattened: |sig|² ≈ the fitted kinetic energy."""
+    n = fit["m"].size
+    idx = np.unique(np.linspace(0, n - 1, min(stations, n)).round().astype(int))
+    m, Iy, Iz = fit["m"][idx], fit["Iy"][idx], fit["Iz"][idx]
+    parts = [np.sqrt(m) * fit["a"][idx], np.sqrt(m) * fit["v"][idx], np.sqrt(m) * fit["w"][idx],
+             np.sqrt(Iy) * fit["b"][idx], np.sqrt(Iz) * fit["c"][idx], np.sqrt(Iy + Iz) * fit["theta"][idx]]
+    return np.concatenate(parts).astype(complex)
+
+
+def section_energy_shares(points, displacement, weights, frame):
+    """Kinetic-energy shares {flap, lag, torsion, axial} of a mode from its nodal values."""
+    return shares_from_fit(*section_fit(points, displacement, weights, frame))
 
 
 def label_from_shares(shares):

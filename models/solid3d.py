@@ -16,7 +16,7 @@ from petsc4py import PETSc
 from rotblade import compat
 from rotblade.forms import (Lagrangian, RotatingFrameTerms, deformation_gradient, eigen_forms,
                             green_lagrange, kinetic_energy_density, lame_parameters, svk_energy_density)
-from .labels import label_from_shares, section_energy_shares
+from .labels import label_from_shares, section_fit, shares_from_fit, signature_from_fit
 from .spec import labelling_frame
 
 
@@ -211,15 +211,16 @@ class Solid3D:
             self._label_data = (pts, wts, labelling_frame(self.blade, self.rotation))
         return self._label_data
 
-    def modal_energy_shares(self, vector):
-        """Kinetic-energy shares {flap, lag, torsion, axial} of a mode (owned part of its vector)."""
+    def mode_shares_and_signature(self, vector):
+        """Kinetic-energy shares {flap, lag, torsion, axial} and the signature (models/labels.py)
+        of a mode, from the owned part of its vector (collective)."""
         pts, wts, frame = self._labelling_data()
         U = np.concatenate(self.comm.allgather(np.asarray(vector).reshape(-1, 3)))
-        return section_energy_shares(pts, U, wts, frame)
+        total, fit = section_fit(pts, U, wts, frame)
+        return shares_from_fit(total, fit), signature_from_fit(fit)
 
-    def mode_inner(self, x, y):
-        """xᴴWy with W the lumped mass: the weight of the MAC between modes (collective)."""
-        return self.comm.allreduce(np.vdot(x, self.lumped_mass() * y), op=MPI.SUM)
+    def modal_energy_shares(self, vector):
+        return self.mode_shares_and_signature(vector)[0]
 
     def label(self, vector):
         return label_from_shares(self.modal_energy_shares(vector))

@@ -86,13 +86,15 @@ class BeamDriver:
     def operators(self, omega):
         return self.model.operators(omega, self.q)
 
+    def mode_shares_and_signature(self, vector):
+        """Energy shares of the mode and its signature Lᴴx with M = LLᴴ, so that signatures'
+        inner products are the modes' mass inner products (the MAC of solvers/sweep.py)."""
+        import numpy as np
+        M = self.model.mass_matrix(self.q)
+        return self.model.modal_energy_shares(vector, self.q), np.linalg.cholesky(M).T @ vector
+
     def modal_energy_shares(self, vector):
         return self.model.modal_energy_shares(vector, self.q)
-
-    def mode_inner(self, x, y):
-        """xᴴMy: the weight of the MAC between modes."""
-        import numpy as np
-        return np.vdot(x, self.model.mass_matrix(self.q) @ y)
 
 
 def _build_beam(spec, scene, comm):

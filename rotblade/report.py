@@ -63,6 +63,9 @@ def _jsonable(x):
 
 def results_json(study, extra):
     runs = [dict(asdict(r)) for r in study.runs]
+    for r in runs:
+        for s in r["speeds"]:
+            s.pop("signatures", None)
     doc = {
         "title": study.scene.title,
         "scene_path": study.scene.path,

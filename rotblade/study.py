@@ -25,6 +25,7 @@ class SpeedResult:
     solver: dict = None
     seconds: dict = field(default_factory=dict)
     error: str = None
+    signatures: list = field(default_factory=list, repr=False)   # per mode (models/labels.py); not in JSON
 
 
 @dataclass
@@ -59,14 +60,14 @@ class Study:
             run = ModelRun(spec.name, spec.type, model.ndofs, dict(spec.options), time.perf_counter() - t0)
             self.runs.append(run)
             good_state, good_omega = None, None
-            steps = []                       # (vectors, shares) per speed, for mode tracking
+            steps = []                       # (signatures, shares) per speed, for mode tracking
             for omega in scene.rotation.speeds:
                 self.on_progress(index=done + 1, total=n_total, model=spec.name, omega=omega,
                                  elapsed=time.perf_counter() - t_start)
                 result = SpeedResult(spec.name, omega)
                 try:
-                    vectors = self._solve_speed(model, omega, good_omega, result)
-                    steps.append((vectors, [m["energy_shares"] for m in result.modes]))
+                    self._solve_speed(model, omega, good_omega, result)
+                    steps.append((result.signatures, [m["energy_shares"] for m in result.modes]))
                     good_state, good_omega = model.save_state(), omega
                 except (EquilibriumError, EigenSolveError, PETSc.Error, ArithmeticError,
                         RuntimeError, ValueError) as e:
@@ -78,15 +79,15 @@ class Study:
                 run.speeds.append(result)
                 done += 1
                 self.on_speed_done(self)
-            run.branches = self._branches(run, steps, model)
+            run.branches = self._branches(run, steps)
             self.on_speed_done(self)
         return self
 
     @staticmethod
-    def _branches(run, steps, model):
-        """Follow the modes across the speeds (MAC + Hungarian assignment) into Campbell branches."""
+    def _branches(run, steps):
+        """Follow the modes across the speeds (MAC of signatures + optimal assignment) into Campbell branches."""
         out = []
-        for b in track(steps, model.mode_inner):
+        for b in track(steps):
             pts = []
             for k, j, mac in b.points:
                 s = run.speeds[k]
@@ -123,7 +124,8 @@ class Study:
         result.solver = {"type": modeset.solver, "iterations": modeset.iterations,
                          "nconv": modeset.nconv, "options": modeset.options}
         for i, mode in enumerate(modeset.modes, start=1):
-            shares = model.modal_energy_shares(mode.vector)
+            shares, signature = model.mode_shares_and_signature(mode.vector)
+            result.signatures.append(signature)
             family = max(shares, key=shares.get)
             result.modes.append({
                 "mode": i, "label": family, "label_share": shares[family], "energy_shares": shares,
@@ -134,4 +136,3 @@ class Study:
         t4 = time.perf_counter()
         result.seconds = {"equilibrium": t1 - t0, "operators": t2 - t1, "eigen": t3 - t2,
                           "labels": t4 - t3, "total": t4 - t0}
-        return [mode.vector for mode in modeset.modes]

@@ -2,8 +2,10 @@
 
 Modes at consecutive speeds are paired by the modal assurance criterion
 
-    MAC(a, b) = |aᴴWb|² / ((aᴴWa)(bᴴWb))      (W: the model's mass-like weight)
+    MAC(a, b) = |aᴴb|² / ((aᴴa)(bᴴb))
 
+of their signatures (mass-weighted, so aᴴb approximates the modes' mass inner
+product; see models/labels.py and rotblade.registry.BeamDriver)
 with an optimal assignment (Hungarian algorithm, scipy.optimize.linear_sum_assignment)
 maximising the total MAC.  A pair with MAC ≥ CONTINUE continues its branch; a lower one
 ends the old branch and starts a new one (a mode left or entered the computed window).
@@ -29,18 +31,18 @@ class Branch:
     flags: list = field(default_factory=list)      # speed indices where 0.5 <= MAC < 0.9
 
 
-def mac_matrix(A, B, inner):
-    """MAC between the columns of A and B; inner(x, y) = xᴴWy (collective for distributed vectors)."""
+def mac_matrix(A, B, inner=np.vdot):
+    """MAC between the vectors of A and B under the inner product inner(x, y)."""
     na = np.array([inner(a, a).real for a in A])
     nb = np.array([inner(b, b).real for b in B])
     C = np.array([[abs(inner(a, b)) ** 2 for b in B] for a in A])
     return C / np.outer(na, nb)
 
 
-def track(steps, inner, continue_mac=CONTINUE, warn_mac=WARN):
-    """Branches through `steps`, a list of (vectors, shares) per speed (None for a failed speed).
+def track(steps, inner=np.vdot, continue_mac=CONTINUE, warn_mac=WARN):
+    """Branches through `steps`, a list of (signatures, shares) per speed (None for a failed speed).
 
-    vectors: list of mode vectors; shares: list of {family: share} dicts of those modes.
+    signatures: list of mode signatures; shares: list of {family: share} dicts of those modes.
     Returns the list of Branch.
     """
     branches, open_ = [], {}          # open_: mode index at the last good step -> branch
