@@ -122,8 +122,10 @@ def campbell_figure(runs, title, excitation_orders=4):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(7, 5))
+    many = len(runs) > 1
+    fig, ax = plt.subplots(figsize=(10 if many else 7, 5.5 if many else 5))
     styles = ["-", "--", ":", "-."]
+    markers = ["o", "s", "^", "v", "D", "P", "X"]
     omegas = [p["omega"] for r in runs for b in r.branches for p in b["points"]]
     fmax = max([p["frequency_rad_s"] for r in runs for b in r.branches for p in b["points"]] + [1.0])
     wmax = max(omegas + [1.0])
@@ -142,8 +144,8 @@ def campbell_figure(runs, title, excitation_orders=4):
             key = (run.name, b["label"])
             label = (f"{run.name}: {b['label']}" if len(runs) > 1 else b["label"]) if key not in seen else None
             seen.add(key)
-            ax.plot(x, y, styles[i % len(styles)], marker="o", ms=3, color=FAMILY_COLOURS.get(b["label"], "k"),
-                    label=label)
+            ax.plot(x, y, styles[i % len(styles)], marker=markers[i % len(markers)], ms=3.5, lw=1.2,
+                    color=FAMILY_COLOURS.get(b["label"], "k"), label=label)
             for om in b["low_mac_at_omega"]:
                 j = x.index(om)
                 ax.plot(x[j], y[j], "kx", ms=7)
@@ -156,7 +158,10 @@ def campbell_figure(runs, title, excitation_orders=4):
     sec.set_ylabel("frequency [Hz]")
     ax.set_title(title + "   (x: MAC < 0.9, crossing or veering)")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8, loc="upper left")
+    if many:
+        ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.12, 1.0), borderaxespad=0)
+    else:
+        ax.legend(fontsize=8, loc="upper left")
     fig.tight_layout()
     return fig
 
