@@ -39,7 +39,10 @@ def frequencies(res, degree, poisson):
 
 
 def study(poisson):
-    rows = [frequencies(r, d, poisson) for r, d in SEQUENCE + [SECTION, FINEST]]
+    rows = []
+    for r, d in SEQUENCE + [SECTION, FINEST]:
+        rows.append(frequencies(r, d, poisson))
+        print(json.dumps({"nu": 0.3 if poisson else 0.0, **rows[-1]}), flush=True)
     fine = rows[-1]["f"]
     for r in rows:
         r["err"] = [abs(a / b - 1) for a, b in zip(r["f"], fine)]
@@ -69,8 +72,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", default=str(HERE / "results"))
     out = Path(ap.parse_args().out)
-    out.mkdir(parents=True, exist_ok=True)
     results = {nu: study(nu > 0) for nu in (0.3, 0.0)}
+    out.mkdir(parents=True, exist_ok=True)
     (out / "solid3d_convergence.json").write_text(json.dumps({str(k): v for k, v in results.items()}, indent=1))
     md = "\n\n".join(markdown(results[nu], nu) for nu in (0.3, 0.0))
     (out / "solid3d_convergence.md").write_text(md + "\n")
