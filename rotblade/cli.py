@@ -1,6 +1,8 @@
 """rotblade's command line.
 
     rotblade run [SCENE] [--out DIR] [--quiet] [PETSc/SLEPc options]
+    rotblade batch SCENE... --out DIR [--quiet] [PETSc/SLEPc options]
+    rotblade tables [--out DIR]
 
 Tokens with a single leading dash (-pep_type linear, -eps_view,
 -equilibrium_snes_monitor) are PETSc/SLEPc options; they override rotblade's
@@ -46,6 +48,10 @@ def _parser():
     run.add_argument("scene", nargs="?", help="TOML scene file")
     run.add_argument("--out", help="output directory (default: the scene's [output] directory)")
     run.add_argument("--quiet", action="store_true", help="no progress, no table")
+    bat = sub.add_parser("batch", help="run many scenes, each into its own folder; resumable")
+    bat.add_argument("scenes", nargs="+", help="TOML scene files")
+    bat.add_argument("--out", required=True, help="output directory (one folder per scene, manifest.json)")
+    bat.add_argument("--quiet", action="store_true", help="no per-scene tables")
     tab = sub.add_parser("tables", help="reproduce Tables 2-5 of Maqueda, Bauchau & Shabana (2007)")
     tab.add_argument("--out", default="out", help="output directory for tables.csv and tables.md")
     tab.add_argument("--quiet", action="store_true", help="no table on the terminal")
@@ -60,6 +66,9 @@ def main(argv=None):
         return run(args, petsc_args)
     if args.command == "tables":
         return tables(args, petsc_args)
+    if args.command == "batch":
+        from rotblade.batch import batch
+        return batch(args.scenes, Path(args.out), petsc_args, quiet=args.quiet)
     return 2
 
 
@@ -106,25 +115,30 @@ def run(args, petsc_args):
     except scenes.SceneError as e:
         _error(str(e))
         return 2
-
     # PETSc enters only now: bad input never pays for MPI/PETSc start-up
+    from rotblade.solvers.options import command_line_options
+    with command_line_options(petsc_args):
+        study = execute(scene, Path(args.out or scene.output_directory), quiet=args.quiet)
+    return 1 if study.failures else 0
+
+
+def execute(scene, out, quiet=False, resume=False):
+    """Run a validated scene into folder `out`: results after every speed, then Campbell diagrams.
+
+    With `resume`, speeds already in out/results.json for this very scene (same content hash)
+    are kept and the sweep continues at the first speed not yet written."""
     from mpi4py import MPI
     from rotblade import compat, report
-    from rotblade.solvers.options import command_line_options, user_options
-    with command_line_options(petsc_args):
-        return _run_scene(scene, args, MPI.COMM_WORLD, compat, report, user_options())
-
-
-def _run_scene(scene, args, comm, compat, report, petsc_options):
+    from rotblade.solvers.options import user_options
     from rotblade.study import Study
+    comm = MPI.COMM_WORLD
     rank0 = comm.rank == 0
-    out = Path(args.out or scene.output_directory)
     t_start = time.perf_counter()
     extra = {"versions": compat.versions(), "mpi_size": comm.size,
-             "petsc_options": petsc_options, "command_line": sys.argv}
+             "petsc_options": user_options(), "command_line": sys.argv}
 
     def progress(index, total, model, omega, elapsed):
-        if rank0 and not args.quiet and sys.stderr.isatty():
+        if rank0 and not quiet and sys.stderr.isatty():
             eta = elapsed / (index - 1) * (total - index + 1) if index > 1 else float("nan")
             print(f"\rspeed {index}/{total}  {model}  Ω = {omega:.4g} rad/s  elapsed {elapsed:.1f} s"
                   f"  remaining ~{eta:.0f} s   ", end="", file=sys.stderr, flush=True)
@@ -134,13 +148,13 @@ def _run_scene(scene, args, comm, compat, report, petsc_options):
             extra["wall_seconds"] = time.perf_counter() - t_start
             report.write_results(study, out, extra)
 
-    study = Study(scene, comm, on_progress=progress, on_speed_done=write)
+    previous = report.load_previous(out, scene.hash) if resume else None
+    study = Study(scene, comm, on_progress=progress, on_speed_done=write, previous=previous)
     study.run()
     write(study)
     if rank0:
         report.write_campbell(study, out)
-    if rank0:
-        if not args.quiet:
+        if not quiet:
             if sys.stderr.isatty():
                 print(file=sys.stderr)
             report.print_table(study, sys.stdout)
@@ -148,7 +162,7 @@ def _run_scene(scene, args, comm, compat, report, petsc_options):
                   f"and the Campbell diagrams {out / 'campbell*.png'}")
         for f in study.failures:
             _error(f"{f.model} at Ω = {f.omega:.6g} rad/s failed: {f.error}")
-    return 1 if study.failures else 0
+    return study
 
 
 if __name__ == "__main__":

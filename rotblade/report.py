@@ -14,16 +14,20 @@ import tempfile
 from dataclasses import asdict
 from pathlib import Path
 
+import numpy as np
+
 CSV_COLUMNS = ("model", "omega", "mode", "label", "frequency_rad_s", "frequency_hz", "backward_error")
 
 
-def atomic_write(path, text):
+def atomic_write(path, content):
+    """Write text or bytes to `path` through a temporary file in the same folder and a rename."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix="." + path.name + ".", suffix=".tmp")
+    binary = isinstance(content, bytes)
     try:
-        with os.fdopen(fd, "w", newline="") as f:
-            f.write(text)
+        with os.fdopen(fd, "wb" if binary else "w", **({} if binary else {"newline": ""})) as f:
+            f.write(content)
             f.flush()
             os.fsync(f.fileno())
         os.replace(tmp, path)
@@ -69,6 +73,7 @@ def results_json(study, extra):
     doc = {
         "title": study.scene.title,
         "scene_path": study.scene.path,
+        "scene_hash": study.scene.hash,
         "scene": study.scene.source,
         "status": "failed" if study.failures else "complete",
         "failures": [{"model": s.model, "omega": s.omega, "error": s.error} for s in study.failures],
@@ -78,10 +83,51 @@ def results_json(study, extra):
     return json.dumps(_jsonable(doc), indent=1, allow_nan=True)
 
 
+SIGNATURES = "mode_signatures.npz"
+
+
 def write_results(study, out_dir, extra):
+    """frequencies.csv, results.json and the modes' signatures (for resuming a sweep), each atomically.
+
+    The signatures are written first: a results.json on disk never lists a speed whose
+    signatures are missing."""
     out = Path(out_dir)
+    sigs = {f"{run.name}|{k}": np.array(s.signatures) for run in study.runs
+            for k, s in enumerate(run.speeds) if s.signatures}
+    buf = io.BytesIO()
+    np.savez_compressed(buf, **sigs)
+    atomic_write(out / SIGNATURES, buf.getvalue())
     atomic_write(out / "frequencies.csv", frequencies_csv(study.runs))
     atomic_write(out / "results.json", results_json(study, extra))
+
+
+def load_previous(out_dir, scene_hash):
+    """Speeds already solved in out_dir for this very scene: {model: {"ndofs", "setup_seconds",
+    "speeds": {omega: SpeedResult}}} (or {}).
+
+    Only a results.json written for a scene with the same content hash counts; failed
+    speeds are not taken (they are computed again)."""
+    from rotblade.study import SpeedResult
+    out = Path(out_dir)
+    try:
+        doc = json.loads((out / "results.json").read_text())
+        sigs = np.load(out / SIGNATURES)
+    except (OSError, ValueError):
+        return {}
+    if doc.get("scene_hash") != scene_hash:
+        return {}
+    previous = {}
+    for run in doc.get("models", []):
+        for k, s in enumerate(run["speeds"]):
+            key = f"{run['name']}|{k}"
+            if s.get("error") or key not in sigs.files:
+                continue
+            r = SpeedResult(run["name"], s["omega"], s["modes"], s["equilibrium"], s["solver"], s["seconds"],
+                            None, list(sigs[key]))
+            entry = previous.setdefault(run["name"], {"ndofs": run["ndofs"], "setup_seconds": run["setup_seconds"],
+                                                      "speeds": {}})
+            entry["speeds"][s["omega"]] = r
+    return previous
 
 
 def print_table(study, file):

@@ -9,6 +9,8 @@ writes nothing.
 """
 from dataclasses import dataclass, field
 import difflib
+import hashlib
+import json
 import math
 import tomllib
 from pathlib import Path
@@ -156,9 +158,10 @@ class Scene:
     modes: int = 6
     source: dict = field(default_factory=dict)
     path: str = ""
+    hash: str = ""           # sha256 of the scene file (of its canonical JSON when given as a dict)
 
 
-def parse(raw, path=""):
+def parse(raw, path="", content_hash=None):
     """Validate a scene given as a dict (the parsed TOML) and build a Scene."""
     from rotblade.registry import MODEL_TYPES
 
@@ -203,21 +206,22 @@ def parse(raw, path=""):
     return Scene(title=str(raw.get("title", Path(path).stem if path else "scene")), blade=blade,
                  material=material, rotation=rotation, effects=effects, models=models,
                  output_directory=output.get("directory", "out"), modes=output.get("modes", 6),
-                 source=raw, path=str(path))
+                 source=raw, path=str(path),
+                 hash=content_hash or hashlib.sha256(json.dumps(raw, sort_keys=True).encode()).hexdigest())
 
 
 def load(path):
     """Read and validate a TOML scene file."""
     p = Path(path)
     try:
-        text_ = p.read_text()
+        data = p.read_bytes()
     except OSError as e:
         raise SceneError(f"scene file {str(p)!r}: cannot be read ({e.strerror})") from None
     try:
-        raw = tomllib.loads(text_)
-    except tomllib.TOMLDecodeError as e:
+        raw = tomllib.loads(data.decode())
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
         raise SceneError(f"scene file {str(p)!r}: not valid TOML ({e})") from None
-    return parse(raw, path=str(p))
+    return parse(raw, path=str(p), content_hash=hashlib.sha256(data).hexdigest())
 
 
 def default_scene_path():

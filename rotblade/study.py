@@ -40,11 +40,16 @@ class ModelRun:
 
 
 class Study:
-    def __init__(self, scene, comm, on_progress=None, on_speed_done=None):
+    """Models × speeds of a scene.  `previous` (rotblade.report.load_previous) holds speeds already
+    solved for this very scene: they are taken as they are and the sweep continues with the others."""
+
+    def __init__(self, scene, comm, on_progress=None, on_speed_done=None, previous=None):
         self.scene, self.comm = scene, comm
         self.on_progress = on_progress or (lambda **kw: None)
         self.on_speed_done = on_speed_done or (lambda study: None)
+        self.previous = previous or {}
         self.runs = []
+        self.computed = 0           # speeds solved in this run (not taken from `previous`)
 
     @property
     def failures(self):
@@ -55,16 +60,28 @@ class Study:
         n_total = len(scene.models) * len(scene.rotation.speeds)
         done, t_start = 0, time.perf_counter()
         for spec in scene.models:
-            t0 = time.perf_counter()
-            model = registry.build(spec, scene, self.comm)
-            run = ModelRun(spec.name, spec.type, model.ndofs, dict(spec.options), time.perf_counter() - t0)
+            prev = self.previous.get(spec.name, {"speeds": {}})
+            model = None
+            if all(omega in prev["speeds"] for omega in scene.rotation.speeds):
+                run = ModelRun(spec.name, spec.type, prev["ndofs"], dict(spec.options), prev["setup_seconds"])
+            else:
+                t0 = time.perf_counter()
+                model = registry.build(spec, scene, self.comm)
+                run = ModelRun(spec.name, spec.type, model.ndofs, dict(spec.options), time.perf_counter() - t0)
             self.runs.append(run)
             good_state, good_omega = None, None
             steps = []                       # (signatures, shares) per speed, for mode tracking
             for omega in scene.rotation.speeds:
+                if omega in prev["speeds"]:
+                    result = prev["speeds"][omega]
+                    steps.append((result.signatures, [m["energy_shares"] for m in result.modes]))
+                    run.speeds.append(result)
+                    done += 1
+                    continue
                 self.on_progress(index=done + 1, total=n_total, model=spec.name, omega=omega,
                                  elapsed=time.perf_counter() - t_start)
                 result = SpeedResult(spec.name, omega)
+                self.computed += 1
                 try:
                     self._solve_speed(model, omega, good_omega, result)
                     steps.append((result.signatures, [m["energy_shares"] for m in result.modes]))

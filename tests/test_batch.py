@@ -1,0 +1,117 @@
+"""Batch runs: one folder per scene, a manifest, resumable, atomic writes."""
+import csv
+import json
+import os
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from conftest import mpi_env, paper_scene, rotblade_command, run_cli, write_toml
+
+SOLID = [{"name": "solid3d", "type": "solid3d", "degree": 2, "resolution": [20, 2, 1]}]
+
+
+def _scene(tmp_path, name, fractions, model=SOLID):
+    return write_toml(tmp_path / f"{name}.toml", paper_scene(rotation={"speed_fractions": fractions},
+                                                             output={"modes": 3}, model=model))
+
+
+def _wait_for(predicate, proc, timeout=300):
+    t0 = time.time()
+    while not predicate():
+        assert proc.poll() is None, "batch ended before it could be killed"
+        assert time.time() - t0 < timeout
+        time.sleep(0.02)
+
+
+def _manifest(out):
+    try:
+        return json.loads((out / "manifest.json").read_text())["scenes"]
+    except (OSError, ValueError):
+        return []
+
+
+def test_killed_batch_reruns_only_what_is_missing(tmp_path):
+    """Kill a batch after 2 of 4 scenes: the rerun computes the 2 missing ones and leaves the others."""
+    scenes = [str(_scene(tmp_path, f"s{i}", [0.0, 0.2 * (i + 1), 0.5, 0.8, 1.0])) for i in range(4)]
+    out = tmp_path / "out"
+    proc = subprocess.Popen(rotblade_command() + ["batch", *scenes, "--out", str(out), "--quiet"],
+                            env=mpi_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    _wait_for(lambda: sum(e["status"] == "ok" for e in _manifest(out)) >= 2, proc)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    done = {e["scene"] for e in _manifest(out) if e["status"] == "ok"}
+    assert len(done) == 2
+    stamps = {s: (out / Path(s).stem / "results.json").stat().st_mtime_ns for s in done}
+    r = run_cli(["batch", *scenes, "--out", str(out), "--quiet"])
+    assert r.returncode == 0, r.stderr
+    assert "2 ok, 0 failed, 0 invalid, 2 skipped" in r.stdout
+    entries = {e["scene"]: e for e in _manifest(out)}
+    for s in scenes:
+        assert entries[s]["status"] == "ok"
+        assert entries[s]["action"] == ("skipped" if s in done else entries[s]["action"])
+    for s, t in stamps.items():
+        assert (out / Path(s).stem / "results.json").stat().st_mtime_ns == t
+    for s in scenes:                      # no half-written or temporary file anywhere
+        assert not list((out / Path(s).stem).glob(".*.tmp"))
+
+
+def test_interrupted_sweep_continues_at_the_first_speed_not_written(tmp_path):
+    fr = [0.0, 0.2, 0.4, 0.6, 0.8, 1.0]
+    scene = str(_scene(tmp_path, "sweep", fr))
+    ref = run_cli(["run", scene, "--out", str(tmp_path / "ref"), "--quiet"])
+    assert ref.returncode == 0
+    out = tmp_path / "out"
+    proc = subprocess.Popen(rotblade_command() + ["batch", scene, "--out", str(out), "--quiet"],
+                            env=mpi_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+
+    def two_speeds_written():
+        try:
+            doc = json.loads((out / "sweep" / "results.json").read_text())
+            return len(doc["models"][0]["speeds"]) >= 2
+        except (OSError, ValueError, KeyError, IndexError):
+            return False
+    _wait_for(two_speeds_written, proc)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    written = len(json.loads((out / "sweep" / "results.json").read_text())["models"][0]["speeds"])
+    assert written < len(fr)
+    r = run_cli(["batch", scene, "--out", str(out), "--quiet"])
+    assert r.returncode == 0, r.stderr
+    entry = _manifest(out)[0]
+    assert entry["action"] == "resumed" and entry["speeds_computed"] == len(fr) - written
+    rows = lambda p: list(csv.reader(open(p)))[1:]
+    a, b = rows(tmp_path / "ref" / "frequencies.csv"), rows(out / "sweep" / "frequencies.csv")
+    assert [x[:4] for x in a] == [x[:4] for x in b]
+    np.testing.assert_allclose([float(x[4]) for x in b], [float(x[4]) for x in a], rtol=1e-8)
+    ca, cb = rows(tmp_path / "ref" / "campbell.csv"), rows(out / "sweep" / "campbell.csv")
+    assert [x[:4] for x in ca] == [x[:4] for x in cb]       # the same branches after resuming
+
+
+def test_failed_and_invalid_scenes_are_recorded_and_the_rest_run(tmp_path):
+    good = str(_scene(tmp_path, "good", [0.0, 0.5], model=[{"name": "gebt", "type": "gebt"}]))
+    bad = write_toml(tmp_path / "bad.toml", paper_scene(material={"poisson_ratio": 0.5}))
+    r = run_cli(["batch", str(bad), good, "--out", str(tmp_path / "out"), "--quiet"])
+    assert r.returncode == 2
+    entries = {Path(e["scene"]).name: e for e in _manifest(tmp_path / "out")}
+    assert entries["bad.toml"]["status"] == "invalid" and "poisson_ratio" in entries["bad.toml"]["error"]
+    assert entries["good.toml"]["status"] == "ok"
+    assert "1 ok, 0 failed, 1 invalid, 0 skipped" in r.stdout
+
+
+def test_crash_during_a_write_leaves_the_previous_file_intact(tmp_path, monkeypatch):
+    from rotblade import report
+    target = tmp_path / "frequencies.csv"
+    report.atomic_write(target, "old,content\n")
+
+    def crash(fd):
+        raise OSError("disk gone while writing")
+    monkeypatch.setattr(os, "fsync", crash)
+    with pytest.raises(OSError):
+        report.atomic_write(target, "new,content,that,never,lands\n")
+    assert target.read_text() == "old,content\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["frequencies.csv"]
