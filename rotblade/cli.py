@@ -48,6 +48,8 @@ def _parser():
     run.add_argument("scene", nargs="?", help="TOML scene file")
     run.add_argument("--out", help="output directory (default: the scene's [output] directory)")
     run.add_argument("--quiet", action="store_true", help="no progress, no table")
+    run.add_argument("--modes-out", help="write every mode shape (XDMF/VTX for the solid, VTK for beams) "
+                                         "and a PNG of the first four at the reference speed into this folder")
     bat = sub.add_parser("batch", help="run many scenes, each into its own folder; resumable")
     bat.add_argument("scenes", nargs="+", help="TOML scene files")
     bat.add_argument("--out", required=True, help="output directory (one folder per scene, manifest.json)")
@@ -118,11 +120,12 @@ def run(args, petsc_args):
     # PETSc enters only now: bad input never pays for MPI/PETSc start-up
     from rotblade.solvers.options import command_line_options
     with command_line_options(petsc_args):
-        study = execute(scene, Path(args.out or scene.output_directory), quiet=args.quiet)
+        study = execute(scene, Path(args.out or scene.output_directory), quiet=args.quiet,
+                        modes_out=args.modes_out and Path(args.modes_out))
     return 1 if study.failures else 0
 
 
-def execute(scene, out, quiet=False, resume=False):
+def execute(scene, out, quiet=False, resume=False, modes_out=None):
     """Run a validated scene into folder `out`: results after every speed, then Campbell diagrams.
 
     With `resume`, speeds already in out/results.json for this very scene (same content hash)
@@ -149,8 +152,23 @@ def execute(scene, out, quiet=False, resume=False):
             report.write_results(study, out, extra)
 
     previous = report.load_previous(out, scene.hash) if resume else None
-    study = Study(scene, comm, on_progress=progress, on_speed_done=write, previous=previous)
-    study.run()
+    writer = None
+    if modes_out:
+        from rotblade.modeshapes import ModeShapeWriter, plot_modes
+        shapes = ModeShapeWriter(modes_out, comm)
+        speeds = scene.rotation.speeds
+        pic = min(speeds, key=lambda w: abs(w - scene.rotation.reference_speed))
+
+        def writer(model, name, k, omega, modes, mode_dicts):
+            shapes(model, name, k, omega, modes, mode_dicts)
+            if omega == pic and hasattr(model, "V"):
+                plot_modes(model, name, omega, modes, mode_dicts, Path(modes_out) / f"{name}_modes.png")
+    study = Study(scene, comm, on_progress=progress, on_speed_done=write, previous=previous, mode_writer=writer)
+    try:
+        study.run()
+    finally:
+        if writer:
+            shapes.close()
     write(study)
     if rank0:
         report.write_campbell(study, out)

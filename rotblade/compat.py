@@ -55,12 +55,18 @@ def box_mesh(comm, corners, cells):
                                    list(cells), cell_type=dolfinx.mesh.CellType.hexahedron)
 
 
-def vector_space(mesh, degree, family="Lagrange"):
-    """Vector-valued Lagrange space of the mesh's geometric dimension."""
-    gdim = mesh.geometry.dim
+def rectangle_mesh(comm, corners, cells):
+    """A quadrilateral mesh of the rectangle with corners (x0, y0), (x1, y1) (geometric dimension 2)."""
+    return dolfinx.mesh.create_rectangle(comm, [np.asarray(c, dtype=float) for c in corners],
+                                         list(cells), cell_type=dolfinx.mesh.CellType.quadrilateral)
+
+
+def vector_space(mesh, degree, family="Lagrange", dim=None):
+    """Vector-valued Lagrange space with `dim` components (default: the mesh's geometric dimension)."""
+    dim = int(dim or mesh.geometry.dim)
     if hasattr(dolfinx.fem, "functionspace"):
-        return dolfinx.fem.functionspace(mesh, (family, degree, (gdim,)))
-    return dolfinx.fem.VectorFunctionSpace(mesh, (family, degree))
+        return dolfinx.fem.functionspace(mesh, (family, degree, (dim,)))
+    return dolfinx.fem.VectorFunctionSpace(mesh, (family, degree), dim=dim)
 
 
 def form(a, jit_options=None):
@@ -136,8 +142,8 @@ def locate_boundary_dofs(V, marker):
 
 
 def zero_dirichlet(V, dofs):
-    """Homogeneous Dirichlet condition u = 0 on `dofs`."""
-    zero = np.zeros(V.mesh.geometry.dim, dtype=PETSc.ScalarType)
+    """Homogeneous Dirichlet condition u = 0 on `dofs` (all components of a blocked space)."""
+    zero = np.zeros(V.dofmap.index_map_bs, dtype=PETSc.ScalarType)
     return dolfinx.fem.dirichletbc(zero, dofs, V)
 
 
@@ -165,3 +171,41 @@ def global_size(V):
 
 def comm_world():
     return MPI.COMM_WORLD
+
+
+class ModeFields:
+    """Mode shapes of a vector field on disk, readable by ParaView: XDMF (+HDF5) on every release,
+    interpolated to vector P1 (dolfinx 0.9's XDMF only writes fields of the mesh's degree);
+    and VTX (ADIOS2, the field's own degree) where dolfinx has it (0.9 on Debian 13, not 0.5.2).
+    `write(t, {name: owned array})` writes one time step (t: the rotor speed)."""
+
+    def __init__(self, comm, V, stem, names):
+        import dolfinx.io
+        mesh = V.mesh
+        self.names = list(names)
+        self.fields = {n: function(V, n) for n in self.names}
+        V1 = vector_space(mesh, 1)
+        self.p1 = {n: function(V1, n) for n in self.names}
+        self.paths = [str(stem) + ".xdmf"]
+        self.xdmf = dolfinx.io.XDMFFile(comm, self.paths[0], "w")
+        self.xdmf.write_mesh(mesh)
+        self.vtx = None
+        if hasattr(dolfinx.io, "VTXWriter"):
+            self.paths.append(str(stem) + ".bp")
+            self.vtx = dolfinx.io.VTXWriter(comm, self.paths[1], list(self.fields.values()), engine="BP4")
+
+    def write(self, t, arrays):
+        for name, values in arrays.items():
+            f = self.fields[name]
+            n = len(values)
+            f.x.array[:n] = values
+            f.x.scatter_forward()
+            self.p1[name].interpolate(f)
+            self.xdmf.write_function(self.p1[name], float(t))
+        if self.vtx is not None:
+            self.vtx.write(float(t))
+
+    def close(self):
+        self.xdmf.close()
+        if self.vtx is not None:
+            self.vtx.close()

@@ -2,6 +2,7 @@
 from dataclasses import dataclass
 from typing import Callable
 
+from rotblade.forms.plate import THICKNESS_LAWS
 from rotblade.scene import integer, _fail
 
 
@@ -13,6 +14,22 @@ def cells3(section, key, value):
     if min(value) < 1:
         _fail(section, key, value, "must be a list of 3 integers >= 1 (span, width, thickness)")
     return tuple(value)
+
+
+def cells2(section, key, value):
+    """[n_span, n_width] element counts of a rectangle mesh."""
+    if (not isinstance(value, list) or len(value) != 2
+            or any(isinstance(n, bool) or not isinstance(n, int) for n in value) or min(value) < 1):
+        _fail(section, key, value, "must be a list of 2 integers >= 1 (span, width)")
+    return tuple(value)
+
+
+def one_of(*allowed):
+    def check(section, key, value):
+        if value not in allowed:
+            _fail(section, key, value, "must be one of " + ", ".join(f'"{a}"' for a in allowed))
+        return value
+    return check
 
 
 @dataclass(frozen=True)
@@ -28,6 +45,12 @@ def _build_solid3d(spec, scene, comm):
                    name=spec.name, **spec.options)
 
 
+def _build_plate(spec, scene, comm):
+    from rotblade.models.plate import PlateDirector
+    return PlateDirector(scene.blade, scene.material, scene.rotation, scene.effects, comm=comm,
+                         name=spec.name, **spec.options)
+
+
 class BeamDriver:
     """A numpy beam model (rotblade.models.beams) seen through the study's model interface.
 
@@ -40,7 +63,8 @@ class BeamDriver:
         import numpy as np
         from rotblade.models import beams
         self.name, self.kind = spec.name, spec.type
-        blade, rot = scene.blade, scene.rotation
+        self.blade = blade = scene.blade
+        rot = scene.rotation
         Q = blade.frame()
         opts = dict(spec.options)
         elements = opts.pop("resolution", 10)
@@ -108,6 +132,12 @@ MODEL_TYPES = {
         options={"degree": integer(1), "resolution": cells3, "quadrature_degree": integer(1)},
         build=_build_solid3d,
         description="3D St Venant-Kirchhoff solid, Lagrange hexahedra (UFL/dolfinx)"),
+    "plate": ModelType(
+        options={"degree": integer(1), "resolution": cells2, "quadrature_degree": integer(1),
+                 "thickness_law": one_of(*THICKNESS_LAWS)},
+        build=_build_plate,
+        description="director plate r0 + z d (the ANCF plate's kinematics), Lagrange quadrilaterals, "
+                    "exact through the thickness; thickness_law plane_stress (default) or 3d (UFL/dolfinx)"),
     "gebt": ModelType(options={**_BEAM_OPTIONS, "order": integer(1)}, build=_build_beam,
                       description="geometrically exact beam, Lagrange elements of the given order (numpy)"),
     "ancf_continuum": ModelType(options=dict(_BEAM_OPTIONS), build=_build_beam,

@@ -43,8 +43,9 @@ class Study:
     """Models × speeds of a scene.  `previous` (rotblade.report.load_previous) holds speeds already
     solved for this very scene: they are taken as they are and the sweep continues with the others."""
 
-    def __init__(self, scene, comm, on_progress=None, on_speed_done=None, previous=None):
+    def __init__(self, scene, comm, on_progress=None, on_speed_done=None, previous=None, mode_writer=None):
         self.scene, self.comm = scene, comm
+        self.mode_writer = mode_writer    # called (model, name, speed index, omega, modes, mode dicts)
         self.on_progress = on_progress or (lambda **kw: None)
         self.on_speed_done = on_speed_done or (lambda study: None)
         self.previous = previous or {}
@@ -83,7 +84,9 @@ class Study:
                 result = SpeedResult(spec.name, omega)
                 self.computed += 1
                 try:
-                    self._solve_speed(model, omega, good_omega, result)
+                    modes = self._solve_speed(model, omega, good_omega, result)
+                    if self.mode_writer:
+                        self.mode_writer(model, spec.name, len(run.speeds), omega, modes, result.modes)
                     steps.append((result.signatures, [m["energy_shares"] for m in result.modes]))
                     good_state, good_omega = model.save_state(), omega
                 except (EquilibriumError, EigenSolveError, PETSc.Error, ArithmeticError,
@@ -153,3 +156,4 @@ class Study:
         t4 = time.perf_counter()
         result.seconds = {"equilibrium": t1 - t0, "operators": t2 - t1, "eigen": t3 - t2,
                           "labels": t4 - t3, "total": t4 - t0}
+        return modeset.modes

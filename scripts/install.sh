@@ -14,7 +14,8 @@ venv=${1:-"$here/.venv"}
 # Everything numerical comes from Debian: its dolfinx is built against its numpy.
 pkgs="python3-dolfinx-real python3-petsc4py-real python3-slepc4py-real python3-mpi4py
 python3-numpy python3-scipy python3-matplotlib python3-pytest python3-venv python3-pip
-python3-setuptools python3-wheel openmpi-bin"
+python3-setuptools python3-wheel openmpi-bin
+python3-h5py python3-meshio"
 
 missing=""
 for p in $pkgs; do

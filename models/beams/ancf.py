@@ -263,6 +263,11 @@ class ANCFModel(BeamModel):
         d[self.free] = q
         return d
 
+    def nodal_motion(self, phi):
+        d = np.zeros(self.nfull, dtype=complex)
+        d[self.free] = phi
+        return self.nodes.copy(), d.reshape(-1, 3)[0::self.SLOTS_PER_NODE].copy()   # slot r of each node
+
     def full_coordinates(self, q):
         """q = B q_i + γ (54)."""
         return self.gamma + self._full_change(q)

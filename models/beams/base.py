@@ -109,6 +109,11 @@ class BeamModel(abc.ABC):
         length, one per family), so that ½ Σ w·density is each family's kinetic energy.
         """
 
+    def nodal_motion(self, phi):
+        """(nodes (n, 3) in the blade frame, complex displacement (n, 3)) of mode phi at the nodes of
+        the reference line (the plate: both edge lines): for writing mode shapes."""
+        raise NotImplementedError
+
     # -- shared ---------------------------------------------------------------
     @property
     def section_mass_per_length(self):

@@ -303,6 +303,13 @@ class GEBT(BeamModel):
         B = self._assemble_matrix(be)
         return B - B.T
 
+    def nodal_motion(self, phi):
+        full = np.zeros(self.nfull, dtype=complex)
+        full[self.free] = phi
+        nodes = np.zeros((self.nnode, 3))
+        nodes[:, 0] = self.s_nodes
+        return nodes, full.reshape(-1, 6)[:, :3].copy()
+
     def _section_motion(self, phi, q=None):
         q = self.reference_state() if q is None else np.asarray(q, dtype=float)
         full = np.zeros(self.nfull, dtype=complex)
