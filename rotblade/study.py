@@ -151,7 +151,7 @@ class Study:
                 "mode": i, "label": family, "label_share": shares[family], "energy_shares": shares,
                 "frequency_rad_s": mode.frequency_rad_s, "frequency_hz": mode.frequency_hz,
                 "backward_error": mode.backward_error, "real_part": mode.real_part,
-                "flagged": mode.flagged,
+                "flagged": mode.flagged, "condition": mode.condition,
             })
         t4 = time.perf_counter()
         result.seconds = {"equilibrium": t1 - t0, "operators": t2 - t1, "eigen": t3 - t2,

@@ -66,6 +66,7 @@ class Mode:
     eigenvalue: complex
     vector: np.ndarray          # owned part of the (complex) eigenvector
     backward_error: float
+    condition: float = 0.0      # ε‖K‖/(|λ|²‖M‖): estimated relative error of the eigenvector
 
     @property
     def frequency_rad_s(self):
@@ -112,6 +113,12 @@ class ModeSet:
 #: numpy operators up to this size take the dense path (scipy), larger ones go to SLEPc
 DENSE_MAX = 2000
 
+#: a mode whose eigenvector is determined by double precision only to this relative accuracy
+#: (ε‖K‖/(|λ|²‖M‖): any rounding in K, of relative size ε, moves the vector that much) is
+#: refused: its Rayleigh-refined frequency could be off by the square of it, and unrefined
+#: by the number itself.  It happens to a 3D solid much thinner than the paper's blade.
+CONDITION_LIMIT = 1e-2
+
 
 def as_petsc(A, comm=PETSc.COMM_SELF):
     """A numpy/scipy matrix as a sequential PETSc AIJ matrix (PETSc matrices pass through)."""
@@ -150,6 +157,7 @@ def solve_modes(K, M, G=None, nmodes=6, stiffness_quadratic=None, refine=True, m
     if refine:
         rayleigh_refine(result, K, G, M, stiffness_quadratic)
     _check(result.modes, "SLEPc " + result.solver)
+    _check_condition(result.modes, K, M, "SLEPc " + result.solver)
     result.seconds = time.perf_counter() - t0
     return result
 
@@ -168,6 +176,32 @@ def _solve_dense(K, M, G, nmodes, t0):
     return ModeSet(modes, "dense", {"method": method}, 1, len(modes), time.perf_counter() - t0)
 
 
+def _check_condition(modes, K, M, solver):
+    ratio = _matrix_norm(K) / _matrix_norm(M)
+    for m in modes:
+        lam2 = abs(m.eigenvalue) ** 2
+        m.condition = float(np.finfo(float).eps * ratio / lam2) if lam2 > 0 else float("inf")
+    bad = [m for m in modes if m.condition > CONDITION_LIMIT]
+    if bad:
+        raise EigenSolveError(
+            f"{solver}: the eigenproblem is too ill-conditioned for double precision: "
+            f"‖K‖/‖M‖ = {ratio:.2e} is {max(m.condition for m in bad) / np.finfo(float).eps:.2e} times "
+            f"ω² of the lowest mode, so its eigenvector is only known to ~{max(m.condition for m in bad):.0e}; "
+            "use fewer elements through the thickness, a plate or a beam model for so thin a blade")
+
+
+def _petsc_failure(solver, obj, error):
+    """An EigenSolveError naming the solver, its spectral transformation and the PETSc message."""
+    import traceback
+    st = obj.getST()
+    ksp = st.getKSP()
+    lines = [l.strip() for l in "".join(traceback.format_exception(error)).splitlines() if l.strip()]
+    petsc = [l.split("]", 1)[1].strip() for l in lines if l.startswith("[")]   # PETSc's "[rank] ..." stack
+    detail = petsc[-1] if petsc else lines[-1]                                   # innermost: the message
+    return EigenSolveError(f"SLEPc {solver} ({obj.getType()}; ST {st.getType()}, KSP {ksp.getType()}, "
+                           f"PC {ksp.getPC().getType()}) failed: {detail}")
+
+
 def _check(modes, solver):
     bad = [m for m in modes if not m.backward_error <= BACKWARD_ERROR_LIMIT]
     if bad:
@@ -182,7 +216,10 @@ def _solve_eps(K, G, M, nmodes, slepc_errors):
     eps.setDimensions(nmodes)
     with petsc_options("", EPS_DEFAULTS) as effective:
         eps.setFromOptions()
-    eps.solve()
+    try:
+        eps.solve()
+    except PETSc.Error as e:
+        raise _petsc_failure("EPS", eps, e) from None
     reason, nconv, its = eps.getConvergedReason(), eps.getConverged(), eps.getIterationNumber()
     if reason < 0 or nconv < nmodes:
         raise EigenSolveError(f"SLEPc EPS ({eps.getType()}) converged {nconv} of {nmodes} requested "
@@ -210,7 +247,10 @@ def _solve_pep(K, G, M, nmodes, slepc_errors):
     pep.setDimensions(nev, 2 * nev + 12)
     with petsc_options("", PEP_DEFAULTS) as effective:
         pep.setFromOptions()
-    pep.solve()
+    try:
+        pep.solve()
+    except PETSc.Error as e:
+        raise _petsc_failure("PEP", pep, e) from None
     reason, nconv, its = pep.getConvergedReason(), pep.getConverged(), pep.getIterationNumber()
     xr, xi = K.createVecs()
     modes = []
