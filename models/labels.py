@@ -89,3 +89,45 @@ def label_from_shares(shares):
     """(family, share) of the dominant family."""
     family = max(shares, key=shares.get)
     return family, shares[family]
+
+
+def family_parts(signature):
+    """The signature (signature_from_fit) split into mass-weighted components per family."""
+    a, v, w, b, c, th = np.split(np.asarray(signature), 6)
+    return {"axial": a, "lag": np.concatenate([v, b]), "flap": np.concatenate([w, c]), "torsion": th}
+
+
+def align_degenerate(frequencies, signatures, parts, rtol=1e-8):
+    """A basis of each degenerate cluster of modes that separates the families.
+
+    Eigenvectors of a multiple eigenvalue (a square section at rest: flap = lag) are any
+    basis of their subspace, so their labels and the MAC tracking from them would be a coin
+    toss.  Within each cluster (frequencies equal to `rtol`), the basis is rotated to the
+    eigenvectors of Σ_f c_f C_fᴴC_f (C_f: the modes' family-f parts, `parts[i][f]`, c_f
+    distinct weights) in the signature inner product: pure flap, pure lag, ... modes.
+    Returns a list of (cluster indices, m×m coefficient matrix R): new vectors = old @ R.
+    """
+    import scipy.linalg
+    order = np.argsort(frequencies)
+    clusters, cur = [], [order[0]] if len(order) else []
+    for i in order[1:]:
+        if abs(frequencies[i] - frequencies[cur[-1]]) <= rtol * max(abs(frequencies[i]), 1e-300):
+            cur.append(i)
+        else:
+            clusters.append(cur)
+            cur = [i]
+    if cur:
+        clusters.append(cur)
+    out = []
+    for cl in clusters:
+        if len(cl) < 2:
+            continue
+        S = np.column_stack([signatures[i] for i in cl])
+        Gram = S.conj().T @ S
+        W = np.zeros_like(Gram)
+        for weight, fam in enumerate(FAMILIES, start=1):
+            C = np.column_stack([parts[i][fam] for i in cl])
+            W += weight * (C.conj().T @ C)
+        _, R = scipy.linalg.eigh(W, Gram)
+        out.append((cl, R))
+    return out

@@ -16,7 +16,7 @@ from petsc4py import PETSc
 from rotblade import compat
 from rotblade.forms import (Lagrangian, RotatingFrameTerms, deformation_gradient, eigen_forms,
                             green_lagrange, kinetic_energy_density, lame_parameters, svk_energy_density)
-from .labels import label_from_shares, section_fit, shares_from_fit, signature_from_fit
+from .labels import family_parts, label_from_shares, section_fit, shares_from_fit, signature_from_fit
 from .spec import labelling_frame
 
 
@@ -211,16 +211,17 @@ class Solid3D:
             self._label_data = (pts, wts, labelling_frame(self.blade, self.rotation))
         return self._label_data
 
-    def mode_shares_and_signature(self, vector):
-        """Kinetic-energy shares {flap, lag, torsion, axial} and the signature (models/labels.py)
-        of a mode, from the owned part of its vector (collective)."""
+    def mode_data(self, vector):
+        """Kinetic-energy shares {flap, lag, torsion, axial}, signature and family parts
+        (models/labels.py) of a mode, from the owned part of its vector (collective)."""
         pts, wts, frame = self._labelling_data()
         U = np.concatenate(self.comm.allgather(np.asarray(vector).reshape(-1, 3)))
         total, fit = section_fit(pts, U, wts, frame)
-        return shares_from_fit(total, fit), signature_from_fit(fit)
+        sig = signature_from_fit(fit)
+        return shares_from_fit(total, fit), sig, family_parts(sig)
 
     def modal_energy_shares(self, vector):
-        return self.mode_shares_and_signature(vector)[0]
+        return self.mode_data(vector)[0]
 
     def label(self, vector):
         return label_from_shares(self.modal_energy_shares(vector))

@@ -110,12 +110,15 @@ class BeamDriver:
     def operators(self, omega):
         return self.model.operators(omega, self.q)
 
-    def mode_shares_and_signature(self, vector):
-        """Energy shares of the mode and its signature Lᴴx with M = LLᴴ, so that signatures'
-        inner products are the modes' mass inner products (the MAC of solvers/sweep.py)."""
+    def mode_data(self, vector):
+        """Energy shares of the mode, its signature Lᴴx with M = LLᴴ (signatures' inner products are
+        the modes' mass inner products: the MAC of solvers/sweep.py) and its family parts (nodal
+        displacements along span, width, thickness)."""
         import numpy as np
         M = self.model.mass_matrix(self.q)
-        return self.model.modal_energy_shares(vector, self.q), np.linalg.cholesky(M).T @ vector
+        _, u = self.model.nodal_motion(vector)
+        parts = {"axial": u[:, 0], "lag": u[:, 1], "flap": u[:, 2], "torsion": np.zeros(0, complex)}
+        return self.model.modal_energy_shares(vector, self.q), np.linalg.cholesky(M).T @ vector, parts
 
     def modal_energy_shares(self, vector):
         return self.model.modal_energy_shares(vector, self.q)

@@ -10,7 +10,10 @@ import traceback
 
 from petsc4py import PETSc
 
+import numpy as np
+
 from rotblade import registry
+from rotblade.models.labels import align_degenerate
 from rotblade.solvers.eigen import EigenSolveError, solve_modes
 from rotblade.solvers.equilibrium import EquilibriumError, EquilibriumSolver, solve_linear
 from rotblade.solvers.sweep import track
@@ -37,6 +40,16 @@ class ModelRun:
     setup_seconds: float
     speeds: list = field(default_factory=list)
     branches: list = field(default_factory=list)    # Campbell branches (solvers.sweep.track)
+
+
+def _mode_data(model, vector):
+    """(shares, signature, family parts) of a mode; models written against the two-value
+    mode_shares_and_signature (whose signature is models.labels.signature_from_fit) still work."""
+    if hasattr(model, "mode_data"):
+        return model.mode_data(vector)
+    from rotblade.models.labels import family_parts
+    shares, sig = model.mode_shares_and_signature(vector)
+    return shares, sig, family_parts(sig)
 
 
 class Study:
@@ -143,8 +156,15 @@ class Study:
         t3 = time.perf_counter()
         result.solver = {"type": modeset.solver, "iterations": modeset.iterations,
                          "nconv": modeset.nconv, "options": modeset.options}
-        for i, mode in enumerate(modeset.modes, start=1):
-            shares, signature = model.mode_shares_and_signature(mode.vector)
+        modes = modeset.modes
+        data = [_mode_data(model, m.vector) for m in modes]
+        for cluster, R in align_degenerate([m.frequency_rad_s for m in modes], [d[1] for d in data],
+                                           [d[2] for d in data]):
+            vectors = np.column_stack([modes[i].vector for i in cluster]) @ R
+            for c, i in enumerate(cluster):
+                modes[i].vector = vectors[:, c]
+                data[i] = _mode_data(model, modes[i].vector)
+        for i, (mode, (shares, signature, _)) in enumerate(zip(modes, data), start=1):
             result.signatures.append(signature)
             family = max(shares, key=shares.get)
             result.modes.append({
