@@ -1,0 +1,257 @@
+"""The director plate in UFL: the ANCF plate's kinematics on a quadrilateral mid-surface mesh.
+
+A 2D mesh of the blade's mid-surface (span × width, Q_p quadrilaterals, in the blade's own
+coordinates) carries one 6-vector Lagrange field U = (u₀, δd) in global components: the
+mid-surface displacement and the change of the director d = ∂r/∂z.  The reference mid-surface
+is placed in space by the blade's root and directions (X₀ = o + x e₁ + y e₂, constants of the
+forms, see forms/plate.py), so a rotated scene rotates the physics as the solid's rotated mesh
+does.  Energies and rotating-frame terms are the solid's, integrated exactly through the
+thickness; the same Lagrangian, SNES equilibrium and SLEPc modes follow.  Root: u₀ = δd = 0.
+
+The model offers rotblade.study the interface of the solid (models/solid3d.py, whose dolfinx
+plumbing it repeats: forms compiled on first use and counted, SNES callbacks, operators with
+the Dirichlet rows 1 in K and 0 in G, M, states, stiffness_quadratic); modes are named from the
+mid-surface and its director.
+"""
+import math
+import time
+
+import numpy as np
+import ufl
+from mpi4py import MPI
+from petsc4py import PETSc
+
+from rotblade import compat
+from rotblade.forms import Lagrangian, RotatingFrameTerms, eigen_forms, lame_parameters
+from rotblade.forms.plate import (THICKNESS_LAWS, mid_surface_position, plate_energy_density,
+                                  plate_kinetic_energy_density)
+from .labels import family_parts, label_from_shares, section_fit, shares_from_fit, signature_from_fit
+from .spec import labelling_frame
+
+
+class PlateDirector:
+    """St Venant–Kirchhoff director plate r = r₀ + z d on Q_p quadrilaterals; see forms/plate.py."""
+
+    kind = "plate"
+
+    def __init__(self, blade, material, rotation, effects, degree=2, resolution=(80, 4),
+                 quadrature_degree=None, thickness_law="plane_stress", comm=MPI.COMM_WORLD, name="plate",
+                 coriolis_factor=1.0):
+        if thickness_law not in THICKNESS_LAWS:
+            raise ValueError(f"thickness_law must be one of {THICKNESS_LAWS}, got {thickness_law!r}")
+        self.name = name
+        self.blade, self.material, self.rotation, self.effects = blade, material, rotation, effects
+        self.degree = int(degree)
+        self.resolution = tuple(int(n) for n in resolution)
+        self.thickness_law = thickness_law
+        # 2p integrates the linear stiffness and the mass exactly on these affine cells (as the solid)
+        self.quadrature_degree = int(quadrature_degree or 2 * self.degree)
+        self.comm = comm
+        self.timings, self.compiled, self.assembled = {}, [], {}
+        t0 = time.perf_counter()
+
+        L, w, h = blade.length, blade.width, blade.thickness
+        self.mesh = mesh = compat.rectangle_mesh(comm, [(0.0, -w / 2), (L, w / 2)], self.resolution)
+        self.V = V = compat.vector_space(mesh, self.degree, dim=6)
+        tol = 1e-8 * L
+        dofs = compat.locate_boundary_dofs(V, lambda x: np.abs(x[0]) < tol)   # root edge x = 0
+        self.bcs = [compat.zero_dirichlet(V, dofs)]
+
+        nu = material.poisson_ratio if effects.poisson else 0.0
+        self.rho = compat.constant(mesh, material.density)
+        self.E = compat.constant(mesh, material.youngs_modulus)
+        self.nu = compat.constant(mesh, nu)
+        self.h = compat.constant(mesh, h)
+        self.Q = compat.constant(mesh, blade.frame())
+        self.root = compat.constant(mesh, np.asarray(blade.root, dtype=float))
+        self.Omega = compat.constant(mesh, np.zeros(3))
+        self.axis_point = compat.constant(mesh, np.asarray(rotation.point, dtype=float))
+        self.coriolis_factor = compat.constant(mesh, coriolis_factor)
+
+        self.u = compat.function(V, "U")            # (u₀, δd): the SNES unknown
+        self.v = compat.function(V, "V")            # velocity placeholder (u̇₀, δḋ): only differentiated
+        du, dw = ufl.TestFunction(V), ufl.TrialFunction(V)
+        dx = ufl.dx(domain=mesh, metadata={"quadrature_degree": self.quadrature_degree})
+        X0 = mid_surface_position(ufl.SpatialCoordinate(mesh), self.root, self.Q)
+        lmbda, mu = lame_parameters(self.E, self.nu)
+        psi = plate_energy_density(self.u, self.Q, self.h, lmbda, mu, thickness_law)
+        terms = RotatingFrameTerms(centrifugal_load=True, spin_softening=effects.spin_softening,
+                                   coriolis=effects.coriolis)
+        T = plate_kinetic_energy_density(self.rho, self.h, self.v, self.u, X0 - self.axis_point, self.Q,
+                                         self.Omega, terms, coriolis_factor=self.coriolis_factor)
+        self.lagrangian = Lagrangian(psi, T, self.u, self.v, dx)
+        self._ufl = {"residual": self.lagrangian.residual(du), "strain_energy": self.lagrangian.Pi}
+        K, G, M = eigen_forms(self.lagrangian, du, dw, coriolis=effects.coriolis)
+        self._ufl.update(tangent=K, mass=M)
+        if G is not None:
+            self._ufl["gyroscopic"] = G
+        self._forms, self._mats = {}, {}
+        self.x = compat.petsc_vec(self.u)
+        self.timings["setup"] = time.perf_counter() - t0
+
+    # -- forms, compiled on first use (as the solid) ------------------------------------
+    def form(self, name):
+        if name not in self._forms:
+            if name not in self._ufl:
+                raise KeyError(f"{self.name}: the scene's effects do not include a '{name}' term")
+            t0 = time.perf_counter()
+            self._forms[name] = compat.form(self._ufl[name])
+            self.compiled.append(name)
+            self.timings["compile_" + name] = time.perf_counter() - t0
+        return self._forms[name]
+
+    def _count(self, name):
+        self.assembled[name] = self.assembled.get(name, 0) + 1
+
+    def _matrix(self, name, diagonal):
+        a = self.form(name)
+        if name not in self._mats:
+            self._mats[name] = compat.create_matrix(a)
+        self._count(name)
+        return compat.assemble_matrix(self._mats[name], a, self.bcs, diagonal)
+
+    @property
+    def ndofs(self):
+        return compat.global_size(self.V)
+
+    def strain_energy(self):
+        """Π = ∫ψ_A dA of the current state (collective)."""
+        self._count("strain_energy")
+        return self.comm.allreduce(compat.assemble_scalar(self.form("strain_energy")), op=MPI.SUM)
+
+    # -- the equilibrium problem (see solvers.equilibrium) --------------------------
+    def set_speed(self, omega):
+        self.omega = float(omega)
+        self.Omega.value[:] = self.rotation.omega_vector(self.omega)
+
+    def create_vector(self):
+        return compat.create_vector(self.form("residual"))
+
+    def create_matrix(self):
+        return compat.create_matrix(self.form("tangent"))
+
+    def _set_state(self, x):
+        if x is not self.x:
+            x.copy(self.x)
+        self.x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
+
+    def F(self, x, b):
+        self._set_state(x)
+        self._count("residual")
+        compat.assemble_residual(b, self.form("residual"), self.bcs)
+
+    def J(self, x, A):
+        self._set_state(x)
+        self._count("tangent")
+        compat.assemble_matrix(A, self.form("tangent"), self.bcs, 1.0)
+
+    def load_norm(self):
+        """‖R(0; Ω)‖: the centrifugal load of the undeformed blade, the scale of every tolerance."""
+        saved = self.x.copy()
+        self.x.set(0.0)
+        b = self.create_vector()
+        self.F(self.x, b)
+        saved.copy(self.x)
+        self.x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
+        n = b.norm()
+        b.destroy()
+        return n
+
+    def reset(self):
+        """Back to the undeformed state."""
+        self.x.set(0.0)
+        compat.scatter_forward(self.u)
+
+    def save_state(self):
+        return self.x.copy()
+
+    def scale_state(self, factor):
+        self.x.scale(factor)
+        compat.scatter_forward(self.u)
+
+    def restore_state(self, state):
+        if state is None:
+            self.reset()
+        else:
+            state.copy(self.x)
+            compat.scatter_forward(self.u)
+
+    # -- the eigenproblem ---------------------------------------------------------------
+    def operators(self, omega):
+        """(K, G or None, M) of (K + λG + λ²M)φ = 0 about the current state at speed omega."""
+        self.set_speed(omega)
+        self.x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
+        K = self._matrix("tangent", 1.0)
+        if "mass" not in self._mats:
+            self._matrix("mass", 0.0)           # constant: assembled once
+        M = self._mats["mass"]
+        G = self._matrix("gyroscopic", 0.0) if self.effects.needs_gyroscopic(omega) else None
+        return K, G, M
+
+    def stiffness_quadratic(self, vec):
+        """vᵀKv as ∫ (second variation of the potential)(v, v) dA: an integral of the local energy
+        density of v, free of the cancellation in Σ K_ij v_i v_j (see solvers.eigen.rayleigh_refine)."""
+        if "stiffness_quadratic" not in self._forms:
+            self._phi = compat.function(self.V, "phi")
+            du, dw = self._ufl["tangent"].arguments()
+            self._ufl["stiffness_quadratic"] = ufl.replace(self._ufl["tangent"], {du: self._phi, dw: self._phi})
+        a = self.form("stiffness_quadratic")
+        vec.copy(compat.petsc_vec(self._phi))
+        compat.scatter_forward(self._phi)
+        self._count("stiffness_quadratic")
+        return self.comm.allreduce(compat.assemble_scalar(a), op=MPI.SUM)
+
+    def lumped_mass(self):
+        """Row sums of M on the owned dofs (u₀: ρh∫φᵢ, δd: ρh³/12∫φᵢ; zero on the clamped rows)."""
+        if not hasattr(self, "_lumped"):
+            M = self._mats.get("mass") or self._matrix("mass", 0.0)
+            ones, rowsum = M.createVecs()
+            ones.set(1.0)
+            M.mult(ones, rowsum)
+            self._lumped = rowsum.getArray(readonly=True).copy()
+            ones.destroy(), rowsum.destroy()
+        return self._lumped
+
+    # -- naming and following modes -------------------------------------------------------
+    def _labelling_data(self):
+        """Points, weights and frame of the labels: each mid-surface node doubled at z = ±h/(2√3).
+
+        Two points with half the node's mass at ±a, a² = h²/12, carry u₀ ± a δd: their kinetic
+        energy is m(|u₀|² + h²/12 |δd|²), the plate's (lumped) one, director rotary inertia
+        included, and the section fit of labels.py sees the section rotations and the twist."""
+        if not hasattr(self, "_label_data"):
+            xy = compat.owned_dof_coordinates(self.V)[:, :2]
+            Qm = self.blade.frame()
+            X0 = np.asarray(self.blade.root) + xy @ Qm[:, :2].T
+            a = self.blade.thickness / (2 * math.sqrt(3.0))
+            pts = np.concatenate([X0 - a * Qm[:, 2], X0 + a * Qm[:, 2]])
+            m = self.lumped_mass().reshape(-1, 6)[:, 0]
+            wts = np.concatenate([m, m]) / 2
+            gather = lambda A: np.concatenate(self.comm.allgather(A))
+            self._label_data = (gather(pts), gather(wts), labelling_frame(self.blade, self.rotation), a)
+        return self._label_data
+
+    def _label_displacements(self, vector):
+        """u₀ ∓ a δd at the two points of each owned node (the order of _labelling_data), gathered."""
+        a = self._labelling_data()[3]
+        Uv = np.asarray(vector).reshape(-1, 6)
+        u0, dd = Uv[:, :3], Uv[:, 3:]
+        return np.concatenate(self.comm.allgather(np.concatenate([u0 - a * dd, u0 + a * dd])))
+
+    def mode_data(self, vector):
+        """Kinetic-energy shares {flap, lag, torsion, axial}, signature and family parts
+        (models/labels.py) of a mode, from the owned part of its vector (collective)."""
+        pts, wts, frame, _ = self._labelling_data()
+        total, fit = section_fit(pts, self._label_displacements(vector), wts, frame)
+        sig = signature_from_fit(fit)
+        return shares_from_fit(total, fit), sig, family_parts(sig)
+
+    def modal_energy_shares(self, vector):
+        return self.mode_data(vector)[0]
+
+    def label(self, vector):
+        return label_from_shares(self.modal_energy_shares(vector))
+
+    def mode_inner(self, x, y):
+        """xᴴWy with W the lumped mass (u₀: ρh∫φᵢ, δd: ρh³/12∫φᵢ): the MAC weight of full vectors (collective)."""
+        return self.comm.allreduce(np.vdot(x, self.lumped_mass() * y), op=MPI.SUM)
