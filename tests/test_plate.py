@@ -14,7 +14,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import OMEGA0, flap_lag, paper_scene, run_cli, run_study, write_toml
+from conftest import flap_lag, paper_scene, run_cli, run_study, write_toml
 
 SPEEDS = [0.0, 0.5, 1.0]
 SOLID = {"name": "solid3d", "type": "solid3d", "degree": 2, "resolution": [40, 4, 1]}
