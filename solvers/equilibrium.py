@@ -1,7 +1,7 @@
 """Static equilibrium R(u; Ω) = 0 under the centrifugal load, with PETSc SNES.
 
 The wrapper owns a SNES under the options prefix ``equilibrium_`` (so
-``-equilibrium_snes_monitor`` or ``-equilibrium_snes_linesearch_type l2`` tune
+``-equilibrium_snes_monitor`` or ``-equilibrium_snes_linesearch_type bt`` tune
 it), checks the converged reason and turns a failure into EquilibriumError.
 
 Tolerances are relative to the load scale ‖R(0; Ω)‖ (the residual of the
@@ -16,6 +16,7 @@ vector x it owns.
 from dataclasses import dataclass, field
 import time
 
+import numpy as np
 from petsc4py import PETSc
 
 from .options import frozen, petsc_options
@@ -24,7 +25,7 @@ PREFIX = "equilibrium_"
 
 SNES_DEFAULTS = frozen({
     "snes_type": "newtonls",
-    "snes_linesearch_type": "bt",
+    "snes_linesearch_type": "l2",   # secant on ‖R‖²; bt crawls (λ ≈ 0.02) on a thin blade under transverse load
     "snes_rtol": 0.0,          # the test is on the load scale (atol below), not on the initial guess
     "snes_stol": 1e-10,        # converged when the Newton correction is 1e-10 of the displacement
     "snes_max_it": 25,
@@ -94,44 +95,57 @@ class EquilibriumSolver:
         fnorm = self.snes.getFunctionNorm()
         return self.snes.getIterationNumber(), reason_name(reason), fnorm, scale
 
-    def solve(self, omega, previous_omega=None, max_halvings=8):
-        """Solve at speed `omega` from the current state; continuation in Ω on failure."""
+    def solve(self, omega, previous_omega=None, max_steps=64, step_iterations=15):
+        """Solve at speed `omega` from the current state; continuation in Ω² on failure.
+
+        The continuation restarts from the last good speed (or rest) and climbs in Ω² — the
+        load's own parameter — in four equal steps, each from the previous equilibrium; a step
+        that fails is halved (in Ω²), up to `max_steps` steps in all.  Each step may take
+        `step_iterations` Newton iterations: a step that needs more is too long.  This is what a
+        transverse centrifugal load needs (an axis tilted toward the span): from rest the Newton
+        step knows nothing of the centrifugal stiffening that will hold the blade and overshoots
+        by (ω_stiffened/ω_rest)², which a line search can only crawl along.
+        """
         t0 = time.perf_counter()
         x_start = self.problem.x.copy()
         its, reason, fnorm, scale = self._solve_at(omega)
         steps = []
         if not reason.startswith("CONVERGED"):
-            # continuation: from the last good speed (or rest) towards omega in growing steps
-            x_start.copy(self.problem.x)
-            good = previous_omega if previous_omega is not None else 0.0
-            if good == 0.0:
+            rtol, atol, stol, maxit = self.snes.getTolerances()
+            self.snes.setTolerances(max_it=min(maxit, step_iterations))
+            good = previous_omega or 0.0
+            if good:
+                x_start.copy(self.problem.x)
+            else:
                 self.problem.x.set(0.0)
-            step = (omega - good) / 2
-            halvings = 0
-            while good != omega:
-                target = omega if abs(omega - good) <= abs(step) else good + step
+            targets = [np.sqrt(good ** 2 + (omega ** 2 - good ** 2) * k / 4) * np.sign(omega) for k in (4, 3, 2, 1)]
+            while targets and len(steps) < max_steps:
+                target = targets[-1]
                 x_good = self.problem.x.copy()
                 its_c, reason, fnorm, scale = self._solve_at(target)
-                steps.append((target, reason, its_c))
+                steps.append((float(target), reason, its_c))
                 its += its_c
                 if reason.startswith("CONVERGED"):
-                    good = target
-                    step *= 1.5
+                    good = targets.pop()
                 else:
                     x_good.copy(self.problem.x)
-                    step /= 2
-                    halvings += 1
-                    if halvings > max_halvings:
-                        break
+                    targets.append(np.sqrt((good ** 2 + target ** 2) / 2) * np.sign(omega))
+                x_good.destroy()
+            self.snes.setTolerances(max_it=maxit)
+            if targets:
+                reason = reason if not reason.startswith("CONVERGED") else "CONTINUATION_STEPS_EXHAUSTED"
             self.problem.set_speed(omega)
+        x_start.destroy()
         result = EquilibriumResult(reason.startswith("CONVERGED"), reason, its, fnorm, scale,
                                    time.perf_counter() - t0, steps)
         if not result.converged:
+            last_good = max((t for t, r, _ in steps if r.startswith("CONVERGED")), default=None)
             raise EquilibriumError(
                 f"PETSc SNES ({self.snes.getType()}, prefix '{PREFIX}') did not converge at "
                 f"Ω = {omega:.6g} rad/s: converged reason {reason} after {its} iterations, "
                 f"‖R‖ = {fnorm:.3e} against load ‖R(0)‖ = {scale:.3e}"
-                + (f"; continuation stopped after {len(steps)} steps" if steps else ""))
+                + (f"; continuation in Ω² gave up after {len(steps)} steps"
+                   + (f", last equilibrium at Ω = {last_good:.6g} rad/s" if last_good else "") if steps else ""))
         return result
 
     def destroy(self):

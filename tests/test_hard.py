@@ -1,0 +1,134 @@
+"""Hard cases stay numerically stable: each converges to its reference or stops with a clear error.
+
+The computations are in tests/hard_cases.py (bench/hard_cases.py prints them as the README's
+table).  Marked `hard`; the ones marked `slow` as well run outside the default test command
+(`./do.sh test -m slow`), the others form the representative default subset.
+"""
+import csv
+import json
+
+import numpy as np
+import pytest
+
+import hard_cases as hc
+from conftest import paper_scene, run_cli, write_toml
+
+pytestmark = pytest.mark.hard
+ANCF80 = [dict(m, resolution=80) for m in hc.BEAMS[1:]]
+
+
+def _by_model(rows):
+    out = {}
+    for r in rows:
+        out.setdefault(r["model"], []).append(r)
+    return out
+
+
+@pytest.mark.parametrize("models", [pytest.param([hc.SOLID, hc.BEAMS[0], hc.BEAMS[2]], id="default"),
+                                    pytest.param(hc.ALL, id="all", marks=pytest.mark.slow)])
+def test_1_omega_to_zero_with_coriolis(models):
+    """Ω ∈ {1e-8, 1e-6}·ω0 give the Ω = 0 frequencies to 1e-5; 1e-3 ω0 follows the Ω² law; no stall."""
+    for r in hc.omega_to_zero(models):
+        assert r["iterations"] <= 5, r
+        assert r["labels_equal"], r
+        if r["small"]:
+            assert r["error"] < 1e-5, r
+        else:
+            np.testing.assert_allclose(r["southwell"], r["southwell_2x"], rtol=0.02, err_msg=str(r["model"]))
+
+
+@pytest.mark.parametrize("models", [pytest.param([hc.SOLID, hc.BEAMS[0]], id="default"),
+                                    pytest.param(ANCF80, id="ancf", marks=pytest.mark.slow)])
+def test_2_high_speed_reaches_the_spinning_cable(models):
+    """Paper blade up to 5 ω0 (root strain 2.3 %): ω_k/Ω within 2 % of √(k(2k−1)) for k = 1, 2 at 5 ω0,
+    moving monotonically toward it (Ω = 1 … 5 ω0)."""
+    for r in hc.spinning_cable(models):
+        assert max(r["errors"][:2]) < 0.02, r
+        for k in range(2):
+            series = [abs(x[k] / np.sqrt((k + 1) * (2 * k + 1)) - 1) for x in r["ratios"]]
+            assert all(b < a for a, b in zip(series, series[1:])), (r["model"], k, series)
+
+
+@pytest.mark.parametrize("models", [pytest.param([dict(hc.SOLID, resolution=[80, 4, 1]), hc.BEAMS[0]], id="default"),
+                                    pytest.param(ANCF80, id="ancf", marks=pytest.mark.slow)])
+def test_2_thin_blade_flap_frequencies_are_the_cable_limit(models):
+    """A blade 20 times thinner at ω0 (rotation parameter ≈ 700): first three flap within 0.5 %."""
+    for r in hc.spinning_cable(models, fractions=(1.0,), thin=20):
+        assert len(r["errors"]) == 3 and max(r["errors"]) < 5e-3, r
+
+
+def test_2_axial_stretch_is_the_nonlinear_rotating_bar():
+    """Tip displacement at 5 ω0, ν = 0, against the St Venant–Kirchhoff bar solved as a BVP (0.1 %)."""
+    (r,) = hc.axial_stretch(5.0)
+    assert r["strain_root"] > 0.02 and r["error"] < 1e-3, r
+
+
+@pytest.mark.slow
+def test_3_thin_blades_scale_as_h_or_refuse():
+    """h/L from 4e-3 to 1e-4 at rest (ν = 0): flap 1 ∝ h within 0.5 % for the beams; the 3D solid at
+    Q3 does so while double precision can resolve it and refuses thinner blades with a clear error."""
+    rows = hc.thin([dict(hc.SOLID, degree=3), hc.BEAMS[0], dict(hc.BEAMS[2], root_constraints="clamped")
+                    if False else hc.BEAMS[2]])
+    for model, rs in _by_model(rows).items():
+        for r in rs:
+            if r["failed"]:
+                assert model == "solid3d" and "ill-conditioned" in r["result"], r
+            else:
+                assert r["error"] is None or r["error"] < 5e-3, r
+
+
+def test_3_solid_locks_at_low_degree_and_higher_degree_is_the_remedy():
+    """h/L = 1e-3 (the paper's blade four times thinner), ν = 0: Q2 with 40 elements along the span
+    stiffens in shear (locking); Q3 on the same mesh recovers the Euler–Bernoulli h-scaling."""
+    rows = hc.thin([hc.SOLID, dict(hc.SOLID, degree=3, name="solid3d_q3")], factors=(1, 4))
+    errs = {r["model"]: r["error"] for r in rows if r["error"] is not None}
+    assert errs["solid3d_q3"] < 5e-3, rows
+    assert errs["solid3d"] > 2 * errs["solid3d_q3"], rows
+
+
+@pytest.mark.slow
+def test_4_nearly_incompressible_solid_stays_accurate():
+    """ν = 0.45 and 0.49: the 3D solid (Q2 and Q3) against GEBT with the same E and ν."""
+    for r in hc.incompressible():
+        assert r["error"] < 0.02, r
+
+
+def test_5_degenerate_pair_labels_tracking_and_coriolis_split():
+    for r in hc.square_section():
+        assert r["error"] < 1e-6, r                              # flap = lag at rest
+        assert r["labels"] == {"flap", "lag"} and min(r["shares"]) > 0.99, r
+        assert r["kept"], r
+        assert r["split_coriolis"] > 0 and r["split_plain"] > 0
+
+
+@pytest.mark.parametrize("models", [pytest.param([hc.SOLID, hc.BEAMS[0], hc.BEAMS[4]], id="default"),
+                                    pytest.param(hc.ALL, id="all", marks=pytest.mark.slow)])
+def test_6_units_and_scale(models):
+    for r in hc.units_and_scale(models):
+        assert r["error"] < 1e-8, r
+
+
+@pytest.mark.parametrize("models", [pytest.param(hc.BEAMS, id="beams"),
+                                    pytest.param(hc.ALL, id="all", marks=pytest.mark.slow)])
+def test_7_frame(models):
+    for r in hc.frame(models):
+        assert r["error"] < 1e-8, r
+
+
+def test_8_spin_about_the_span_gives_omega1_plus_minus_Omega():
+    for r in hc.own_axis():
+        assert r["error"] < 0.01, r
+
+
+def test_10_solver_options_that_cannot_work(tmp_path):
+    """Shift-and-invert with an unpreconditioned GMRES: a clear error naming the solver and its reason,
+    non-zero exit, results.json marked failed and no rows for the failed speed."""
+    scene = write_toml(tmp_path / "s.toml", paper_scene(rotation={"speed_fractions": [1.0]},
+                                                         model=[hc.SOLID], output={"modes": 3}))
+    r = run_cli(["run", str(scene), "--out", str(tmp_path / "o"), "--quiet", "-st_ksp_type", "gmres",
+                 "-st_pc_type", "none"])
+    assert r.returncode == 1
+    assert "SLEPc PEP" in r.stderr and "KSP gmres" in r.stderr and "DIVERGED_ITS" in r.stderr
+    doc = json.loads((tmp_path / "o" / "results.json").read_text())
+    assert doc["status"] == "failed"
+    assert len(list(csv.reader(open(tmp_path / "o" / "frequencies.csv")))) == 1     # header only
