@@ -129,6 +129,8 @@ def _build_beam(spec, scene, comm):
 
 
 _BEAM_OPTIONS = {"resolution": integer(1)}
+#: ANCF root: "paper" = eq. (63), r_x free (clamped through the shear energy only); "clamped" fixes r_x too
+_ANCF_OPTIONS = {**_BEAM_OPTIONS, "root_constraints": one_of("paper", "clamped")}
 
 MODEL_TYPES = {
     "solid3d": ModelType(
@@ -143,13 +145,13 @@ MODEL_TYPES = {
                     "exact through the thickness; thickness_law plane_stress (default) or 3d (UFL/dolfinx)"),
     "gebt": ModelType(options={**_BEAM_OPTIONS, "order": integer(1)}, build=_build_beam,
                       description="geometrically exact beam, Lagrange elements of the given order (numpy)"),
-    "ancf_continuum": ModelType(options=dict(_BEAM_OPTIONS), build=_build_beam,
+    "ancf_continuum": ModelType(options=dict(_ANCF_OPTIONS), build=_build_beam,
                                 description="ANCF beam, continuum mechanics (numpy)"),
-    "ancf_elastic_line": ModelType(options=dict(_BEAM_OPTIONS), build=_build_beam,
+    "ancf_elastic_line": ModelType(options=dict(_ANCF_OPTIONS), build=_build_beam,
                                    description="ANCF beam, elastic line (numpy)"),
-    "ancf_elastic_line_hr": ModelType(options=dict(_BEAM_OPTIONS), build=_build_beam,
+    "ancf_elastic_line_hr": ModelType(options=dict(_ANCF_OPTIONS), build=_build_beam,
                                       description="ANCF beam, elastic line + Hellinger-Reissner (numpy)"),
-    "ancf_plate": ModelType(options=dict(_BEAM_OPTIONS), build=_build_beam,
+    "ancf_plate": ModelType(options=dict(_ANCF_OPTIONS), build=_build_beam,
                             description="ANCF plate, continuum mechanics (numpy)"),
 }
 

@@ -42,16 +42,6 @@ class ModelRun:
     branches: list = field(default_factory=list)    # Campbell branches (solvers.sweep.track)
 
 
-def _mode_data(model, vector):
-    """(shares, signature, family parts) of a mode; models written against the two-value
-    mode_shares_and_signature (whose signature is models.labels.signature_from_fit) still work."""
-    if hasattr(model, "mode_data"):
-        return model.mode_data(vector)
-    from rotblade.models.labels import family_parts
-    shares, sig = model.mode_shares_and_signature(vector)
-    return shares, sig, family_parts(sig)
-
-
 class Study:
     """Models × speeds of a scene.  `previous` (rotblade.report.load_previous) holds speeds already
     solved for this very scene: they are taken as they are and the sweep continues with the others."""
@@ -157,13 +147,13 @@ class Study:
         result.solver = {"type": modeset.solver, "iterations": modeset.iterations,
                          "nconv": modeset.nconv, "options": modeset.options}
         modes = modeset.modes
-        data = [_mode_data(model, m.vector) for m in modes]
+        data = [model.mode_data(m.vector) for m in modes]
         for cluster, R in align_degenerate([m.frequency_rad_s for m in modes], [d[1] for d in data],
                                            [d[2] for d in data]):
             vectors = np.column_stack([modes[i].vector for i in cluster]) @ R
             for c, i in enumerate(cluster):
                 modes[i].vector = vectors[:, c]
-                data[i] = _mode_data(model, modes[i].vector)
+                data[i] = model.mode_data(modes[i].vector)
         for i, (mode, (shares, signature, _)) in enumerate(zip(modes, data), start=1):
             result.signatures.append(signature)
             family = max(shares, key=shares.get)

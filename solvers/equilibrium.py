@@ -110,6 +110,7 @@ class EquilibriumSolver:
         x_start = self.problem.x.copy()
         its, reason, fnorm, scale = self._solve_at(omega)
         steps = []
+        failed_reason = reason
         if not reason.startswith("CONVERGED"):
             rtol, atol, stol, maxit = self.snes.getTolerances()
             self.snes.setTolerances(max_it=min(maxit, step_iterations))
@@ -128,12 +129,13 @@ class EquilibriumSolver:
                 if reason.startswith("CONVERGED"):
                     good = targets.pop()
                 else:
+                    failed_reason = reason
                     x_good.copy(self.problem.x)
                     targets.append(np.sqrt((good ** 2 + target ** 2) / 2) * np.sign(omega))
                 x_good.destroy()
             self.snes.setTolerances(max_it=maxit)
-            if targets:
-                reason = reason if not reason.startswith("CONVERGED") else "CONTINUATION_STEPS_EXHAUSTED"
+            if targets:                    # gave up: report why the last step failed
+                reason = failed_reason
             self.problem.set_speed(omega)
         x_start.destroy()
         result = EquilibriumResult(reason.startswith("CONVERGED"), reason, its, fnorm, scale,
