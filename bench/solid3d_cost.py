@@ -23,9 +23,10 @@ import time
 from pathlib import Path
 
 OMEGA0 = 27.02
-CASES = [((20, 2, 1), 2), ((40, 4, 1), 2), ((80, 8, 2), 2), ((40, 4, 1), 3), ((60, 6, 2), 3),
-         ((120, 12, 3), 3)]
-FINEST = ((120, 12, 3), 3)
+CASES = [((20, 4, 1), 2), ((40, 4, 1), 2), ((80, 4, 1), 2), ((160, 4, 1), 2), ((40, 4, 1), 3), ((80, 8, 2), 3)]
+#: errors are against the finest case of bench/solid3d_convergence.py (Q3 160x8x2, ν = 0.3: 252 525
+#: DOFs, 6 min and 15 GB here), read from its results rather than recomputed
+FINEST = ((160, 8, 2), 3)
 
 
 def paper(effects=None):
@@ -100,7 +101,9 @@ def main():
                            capture_output=True, text=True, check=True)
         rows.append(json.loads(r.stdout.strip().splitlines()[-1]))
         print(rows[-1], flush=True)
-    fine = next(r for r in rows if (tuple(r["resolution"]), r["degree"]) == FINEST)
+    conv = json.loads((Path(a.out) / "solid3d_convergence.json").read_text())["0.3"]["rows"]
+    fine = next(r for r in conv if (tuple(r["resolution"]), r["degree"]) == FINEST)["f"]
+    fine = {"f0": fine[:3], "f1": fine[3:]}
     names = ["flap1", "flap2", "lag1"]
     for r in rows:
         for when, key in (("0", "f0"), ("w0", "f1")):
@@ -133,7 +136,7 @@ def main():
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(6, 4))
     for deg in sorted({r["degree"] for r in rows}):
-        rs = [r for r in rows if r["degree"] == deg and r is not fine]
+        rs = [r for r in rows if r["degree"] == deg]
         ax.loglog([r["equilibrium"] + r["operators"] + r["modes"] for r in rs],
                   [max(r[f"err_{n}_w0"] for n in names) for r in rs], "o-", label=f"Q{deg}")
     ax.set_xlabel("equilibrium + modes at ω0 [s]")

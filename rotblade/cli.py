@@ -54,6 +54,9 @@ def _parser():
     bat.add_argument("scenes", nargs="+", help="TOML scene files")
     bat.add_argument("--out", required=True, help="output directory (one folder per scene, manifest.json)")
     bat.add_argument("--quiet", action="store_true", help="no per-scene tables")
+    ben = sub.add_parser("bench", help="measurements of bench/ (from a checkout)")
+    ben.add_argument("what", choices=["accuracy"], help="accuracy: every model's error against time")
+    ben.add_argument("--out", default=None, help="output directory (default: bench/results of the checkout)")
     tab = sub.add_parser("tables", help="reproduce Tables 2-5 of Maqueda, Bauchau & Shabana (2007)")
     tab.add_argument("--out", default="out", help="output directory for tables.csv and tables.md")
     tab.add_argument("--quiet", action="store_true", help="no table on the terminal")
@@ -68,6 +71,14 @@ def main(argv=None):
         return run(args, petsc_args)
     if args.command == "tables":
         return tables(args, petsc_args)
+    if args.command == "bench":
+        import runpy
+        bench = Path(__file__).resolve().parent.parent / "bench" / f"{args.what}.py"
+        if not bench.exists():
+            _error(f"bench {args.what}: {bench} not found (bench/ ships with the source checkout)")
+            return 2
+        mod = runpy.run_path(str(bench))
+        return mod["main"](["--out", args.out] if args.out else [])
     if args.command == "batch":
         from rotblade.batch import batch
         return batch(args.scenes, Path(args.out), petsc_args, quiet=args.quiet)

@@ -1,0 +1,50 @@
+"""The hard cases of tests/hard_cases.py for every model that can represent them, as the README's table.
+
+    python bench/hard_cases.py [--out bench/results]     -> hard_cases.md, hard_cases.json
+"""
+import argparse
+import json
+import os
+import platform
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent / "tests"))
+
+
+def main():
+    import hard_cases as hc
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--out", default=str(HERE / "results"))
+    out = Path(ap.parse_args().out)
+    plate = {"name": "plate", "type": "plate", "degree": 2, "resolution": [80, 4]}
+    ancf80 = [dict(m, resolution=80) for m in hc.BEAMS[1:]]
+    rows = []
+    rows += hc.omega_to_zero(hc.ALL + [plate])
+    rows += hc.spinning_cable(hc.ALL + [plate])
+    rows += hc.spinning_cable([dict(hc.SOLID, resolution=[80, 4, 1]), hc.BEAMS[0], plate] + ancf80,
+                              fractions=(1.0,), thin=20)
+    rows += hc.axial_stretch(5.0)
+    rows += hc.thin([dict(hc.SOLID, degree=3), hc.BEAMS[0], hc.BEAMS[2], plate])
+    rows += hc.thin([hc.SOLID], factors=(1, 4))
+    rows += hc.incompressible()
+    rows += hc.square_section()
+    rows += hc.units_and_scale(hc.ALL + [plate])
+    rows += hc.frame(hc.ALL + [plate])
+    rows += hc.own_axis()
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "hard_cases.json").write_text(json.dumps(rows, indent=1, default=str))
+    fmt = lambda e: "—" if e is None else f"{e:.1e}"
+    lines = [f"Machine: {platform.machine()}, {os.cpu_count()} cores.  `error`: deviation from the reference "
+             "(relative); time: per model and case.", "",
+             "| case | model | result | error | reference | time [s] |", "|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['case']} | {r['model']} | {r['result']} | {fmt(r['error'])} | {r['reference']} | "
+                     f"{r['seconds']:.2f} |")
+    (out / "hard_cases.md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
