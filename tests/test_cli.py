@@ -26,12 +26,45 @@ BAD = [  # (id, scene changes, text the one-line message must contain)
     ("resolution-zero", {"model": [{"name": "s", "type": "solid3d", "resolution": [0, 4, 1]}]},
      "resolution = [0, 4, 1]"),
     ("degree-zero", {"model": [{"name": "s", "type": "solid3d", "degree": 0}]}, "degree = 0: must be an integer >= 1"),
+    ("density-string", {"material": {"density": "heavy"}}, "[material] density = 'heavy': must be a number"),
+    ("length-bool", {"blade": {"length": True}}, "[blade] length = True: must be a number"),
+    ("missing-length", {"blade": {"width": 0.3, "thickness": 0.03, "length": None}}, "[blade] length: missing"),
+    ("empty-speeds", {"rotation": {"speed_fractions": []}}, "[rotation] speed_fractions = []: must be a non-empty list"),
+    ("speeds-and-fractions", {"rotation": {"speeds": [1.0], "speed_fractions": [0.5]}}, "give one of them, not both"),
+    ("axis-two-components", {"rotation": {"axis": [0.0, 1.0]}}, "[rotation] axis = [0.0, 1.0]: must be a list of 3 numbers"),
+    ("unknown-model", {"model": [{"name": "s", "type": "solid2d"}]}, "unknown model type, allowed: solid3d, plate, gebt"),
+    ("unknown-effect", {"effects": {"gyroscopic": True}}, "[effects] gyroscopic: unknown key"),
+    ("effect-not-bool", {"effects": {"coriolis": "yes"}}, "[effects] coriolis = 'yes': must be true or false"),
+    ("duplicate-models", {"model": [{"name": "a", "type": "gebt"}, {"name": "a", "type": "gebt"}]},
+     "name = 'a': duplicate model name"),
+    ("no-models", {"model": []}, "[[model]]: missing; a scene needs at least one model"),
+    ("resolution-not-list", {"model": [{"name": "s", "type": "solid3d", "resolution": 40}]},
+     "resolution = 40: must be a list of 3 integers"),
+    ("beam-resolution-float", {"model": [{"name": "g", "type": "gebt", "resolution": 4.5}]},
+     "resolution = 4.5: must be an integer >= 1"),
+    ("unknown-model-key", {"model": [{"name": "s", "type": "solid3d", "degre": 2}]}, "did you mean 'degree'"),
+    ("modes-zero", {"output": {"modes": 0}}, "[output] modes = 0: must be an integer >= 1"),
+    ("unknown-section", {"rotor": {"speed": 1.0}}, "[scene] rotor: unknown key"),
+    ("section-not-table", {"material": 3.0}, "[material] must be a table"),
+    ("root-constraint", {"model": [{"name": "a", "type": "ancf_elastic_line", "root_constraints": "welded"}]},
+     "root_constraints = 'welded': must be one of \"paper\", \"clamped\""),
 ]
+
+
+def _drop_none(raw):
+    return {k: _drop_none(v) if isinstance(v, dict) else v for k, v in raw.items() if v is not None}
+
+
+def test_at_least_twenty_malformed_scenes():
+    assert len(BAD) >= 20
 
 
 @pytest.mark.parametrize("case,changes,message", BAD, ids=[b[0] for b in BAD])
 def test_bad_scene_exits_2_with_one_line_and_writes_nothing(tmp_path, case, changes, message):
-    scene = write_toml(tmp_path / "bad.toml", paper_scene(**changes))
+    raw = paper_scene(**changes)
+    if case == "speeds-and-fractions":
+        raw["rotation"]["speed_fractions"] = [0.5]
+    scene = write_toml(tmp_path / "bad.toml", _drop_none(raw))
     out = tmp_path / "out"
     r = run_cli(["run", str(scene), "--out", str(out)])
     assert r.returncode == 2, r.stderr

@@ -67,14 +67,14 @@ def test_2_axial_stretch_is_the_nonlinear_rotating_bar():
 def test_3_thin_blades_scale_as_h_or_refuse():
     """h/L from 4e-3 to 1e-4 at rest (ν = 0): flap 1 ∝ h within 0.5 % for the beams; the 3D solid at
     Q3 does so while double precision can resolve it and refuses thinner blades with a clear error."""
-    rows = hc.thin([dict(hc.SOLID, degree=3), hc.BEAMS[0], dict(hc.BEAMS[2], root_constraints="clamped")
-                    if False else hc.BEAMS[2]])
+    rows = hc.thin([dict(hc.SOLID, degree=3), hc.BEAMS[0], hc.BEAMS[2],
+                    {"name": "plate", "type": "plate", "degree": 2, "resolution": [80, 4]}])
     for model, rs in _by_model(rows).items():
         for r in rs:
             if r["failed"]:
-                assert model == "solid3d" and "ill-conditioned" in r["result"], r
+                assert model == "solid3d" and "ill-conditioned" in r["result"], r     # refused, loudly
             else:
-                assert r["error"] is None or r["error"] < 5e-3, r
+                assert r["error"] < 5e-3, r
 
 
 def test_3_solid_locks_at_low_degree_and_higher_degree_is_the_remedy():
@@ -132,3 +132,24 @@ def test_10_solver_options_that_cannot_work(tmp_path):
     doc = json.loads((tmp_path / "o" / "results.json").read_text())
     assert doc["status"] == "failed"
     assert len(list(csv.reader(open(tmp_path / "o" / "frequencies.csv")))) == 1     # header only
+
+
+@pytest.mark.mpi
+@pytest.mark.parametrize("case", ["omega0-and-5omega0", "square-section"])
+def test_9_mpi_two_ranks_equal_serial_for_the_solid_and_the_plate(tmp_path, case):
+    """Cases 1, 2 and 5 under mpirun -n 2: the serial frequencies and labels to 1e-8."""
+    models = [hc.SOLID, {"name": "plate", "type": "plate", "degree": 2, "resolution": [40, 4]}]
+    if case == "square-section":
+        side = float(np.sqrt(hc.PAPER["blade"]["width"] * hc.PAPER["blade"]["thickness"]))
+        raw = paper_scene(blade={"width": side, "thickness": side}, rotation={"speed_fractions": [0.0, 0.5]},
+                          model=[dict(hc.SOLID, resolution=[40, 2, 2]), models[1]], output={"modes": 4})
+    else:
+        raw = paper_scene(rotation={"speed_fractions": [0.0, 1e-6, 5.0]}, model=models, output={"modes": 4})
+    scene = write_toml(tmp_path / "s.toml", raw)
+    rows = {}
+    for n in (1, 2):
+        r = run_cli(["run", str(scene), "--out", str(tmp_path / f"o{n}"), "--quiet"], mpi=n)
+        assert r.returncode == 0, r.stderr
+        rows[n] = list(csv.reader(open(tmp_path / f"o{n}" / "frequencies.csv")))[1:]
+    assert [x[:4] for x in rows[1]] == [x[:4] for x in rows[2]]
+    np.testing.assert_allclose([float(x[4]) for x in rows[2]], [float(x[4]) for x in rows[1]], rtol=1e-8)
