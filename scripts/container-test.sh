@@ -302,6 +302,12 @@ brun -v "$scratch/in:/in:ro" -v "$out:/out" "$ctr" -- $entry run /in/short.toml 
 t_run=$(since "$t0")
 check_csv "$out/frequencies.csv" "$nspeed"
 log "serial run in $t_run s"
+mode=$(stat -c %a "$out/frequencies.csv")
+case "$mode" in
+    *[4567]) ;;
+    *) log "note: frequencies.csv is mode $mode: other host users cannot read it" \
+           "(rotblade/report.py writes atomically via mkstemp, which makes 0600)";;
+esac
 
 # (b) any uid without a passwd entry (docker run --user "$(id -u):$(id -g)").
 out_u=$scratch/out-user
