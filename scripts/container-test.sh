@@ -211,7 +211,7 @@ size=$(pm image inspect --format '{{.Size}}' "$IMAGE")
 size_mb=$(awk -v s="$size" 'BEGIN { printf "%.0f", s / 1e6 }')
 log "image $IMAGE built in $t_build s ($cached steps from cache), $size_mb MB"
 [ -z "$steps" ] || printf '%s\n' "$steps" >&2
-grep 'rotblade image: dolfinx' "$scratch/build.log" >&2 || true
+grep '^rotblade image: dolfinx' "$scratch/build.log" >&2 || true
 
 # ---------------------------------------------------------------- 4. run it
 cfg() { pm image inspect --format "$1" "$IMAGE"; }
