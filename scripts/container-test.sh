@@ -1,4 +1,5 @@
 #!/bin/sh
+# shellcheck disable=SC2317  # cleanup() runs from the EXIT trap
 # Build the rotblade image from docker/Dockerfile and run it, with no registry and no
 # container daemon: a real end-to-end test of the image (not part of ./do.sh test).
 #
@@ -219,7 +220,7 @@ entry=$(cfg '{{range .Config.Entrypoint}}{{.}} {{end}}')
 workdir=$(cfg '{{.Config.WorkingDir}}')
 user=$(cfg '{{.Config.User}}')
 [ -n "$entry" ] || die "the image has no ENTRYPOINT"
-[ "$user" != "" ] && [ "$user" != root ] && [ "$user" != 0 ] || die "the image runs as root (USER '$user')"
+case "$user" in ""|root|0|0:*|root:*) die "the image runs as root (USER '$user')";; esac
 log "ENTRYPOINT $entry, WORKDIR $workdir, USER $user"
 
 # Each run gets a fresh container, as `docker run --rm` does: no JIT cache from a previous
