@@ -19,6 +19,10 @@ import numpy as np
 CSV_COLUMNS = ("model", "omega", "mode", "label", "frequency_rad_s", "frequency_hz", "backward_error")
 
 
+_UMASK = os.umask(0o022)
+os.umask(_UMASK)
+
+
 def atomic_write(path, content):
     """Write text or bytes to `path` through a temporary file in the same folder and a rename."""
     path = Path(path)
@@ -30,6 +34,7 @@ def atomic_write(path, content):
             f.write(content)
             f.flush()
             os.fsync(f.fileno())
+        os.chmod(tmp, 0o666 & ~_UMASK)     # mkstemp makes 0600; results are for others to read too
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
