@@ -8,9 +8,9 @@ forms, see forms/plate.py), so a rotated scene rotates the physics as the solid'
 does.  Energies and rotating-frame terms are the solid's, integrated exactly through the
 thickness; the same Lagrangian, SNES equilibrium and SLEPc modes follow.  Root: u₀ = δd = 0.
 
-The model offers rotblade.study the interface of the solid (models/solid3d.py, whose dolfinx
-plumbing it repeats: forms compiled on first use and counted, SNES callbacks, operators with
-the Dirichlet rows 1 in K and 0 in G, M, states, stiffness_quadratic); modes are named from the
+The model offers rotblade.study the interface of the solid through their common base
+(models/fem.py: forms compiled on first use and counted, SNES callbacks, operators with the
+Dirichlet rows 1 in K and 0 in G, M, states, stiffness_quadratic); modes are named from the
 mid-surface and its director.
 """
 import math
@@ -19,17 +19,17 @@ import time
 import numpy as np
 import ufl
 from mpi4py import MPI
-from petsc4py import PETSc
 
 from rotblade import compat
 from rotblade.forms import Lagrangian, RotatingFrameTerms, eigen_forms, lame_parameters
 from rotblade.forms.plate import (THICKNESS_LAWS, mid_surface_position, plate_energy_density,
                                   plate_kinetic_energy_density)
-from .labels import family_parts, label_from_shares, section_fit, shares_from_fit, signature_from_fit
+from .fem import FiniteElementModel
+from .labels import family_parts, section_fit, shares_from_fit, signature_from_fit
 from .spec import labelling_frame
 
 
-class PlateDirector:
+class PlateDirector(FiniteElementModel):
     """St Venant–Kirchhoff director plate r = r₀ + z d on Q_p quadrilaterals; see forms/plate.py."""
 
     kind = "plate"
@@ -47,7 +47,7 @@ class PlateDirector:
         # 2p integrates the linear stiffness and the mass exactly on these affine cells (as the solid)
         self.quadrature_degree = int(quadrature_degree or 2 * self.degree)
         self.comm = comm
-        self.timings, self.compiled, self.assembled = {}, [], {}
+        self.timings = {}
         t0 = time.perf_counter()
 
         L, w, h = blade.length, blade.width, blade.thickness
@@ -85,132 +85,13 @@ class PlateDirector:
         self._ufl.update(tangent=K, mass=M)
         if G is not None:
             self._ufl["gyroscopic"] = G
-        self._forms, self._mats = {}, {}
-        self.x = compat.petsc_vec(self.u)
+        self._init_state()
         self.timings["setup"] = time.perf_counter() - t0
-
-    # -- forms, compiled on first use (as the solid) ------------------------------------
-    def form(self, name):
-        if name not in self._forms:
-            if name not in self._ufl:
-                raise KeyError(f"{self.name}: the scene's effects do not include a '{name}' term")
-            t0 = time.perf_counter()
-            self._forms[name] = compat.form(self._ufl[name])
-            self.compiled.append(name)
-            self.timings["compile_" + name] = time.perf_counter() - t0
-        return self._forms[name]
-
-    def _count(self, name):
-        self.assembled[name] = self.assembled.get(name, 0) + 1
-
-    def _matrix(self, name, diagonal):
-        a = self.form(name)
-        if name not in self._mats:
-            self._mats[name] = compat.create_matrix(a)
-        self._count(name)
-        return compat.assemble_matrix(self._mats[name], a, self.bcs, diagonal)
-
-    @property
-    def ndofs(self):
-        return compat.global_size(self.V)
 
     def strain_energy(self):
         """Π = ∫ψ_A dA of the current state (collective)."""
         self._count("strain_energy")
         return self.comm.allreduce(compat.assemble_scalar(self.form("strain_energy")), op=MPI.SUM)
-
-    # -- the equilibrium problem (see solvers.equilibrium) --------------------------
-    def set_speed(self, omega):
-        self.omega = float(omega)
-        self.Omega.value[:] = self.rotation.omega_vector(self.omega)
-
-    def create_vector(self):
-        return compat.create_vector(self.form("residual"))
-
-    def create_matrix(self):
-        return compat.create_matrix(self.form("tangent"))
-
-    def _set_state(self, x):
-        if x is not self.x:
-            x.copy(self.x)
-        self.x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
-
-    def F(self, x, b):
-        self._set_state(x)
-        self._count("residual")
-        compat.assemble_residual(b, self.form("residual"), self.bcs)
-
-    def J(self, x, A):
-        self._set_state(x)
-        self._count("tangent")
-        compat.assemble_matrix(A, self.form("tangent"), self.bcs, 1.0)
-
-    def load_norm(self):
-        """‖R(0; Ω)‖: the centrifugal load of the undeformed blade, the scale of every tolerance."""
-        saved = self.x.copy()
-        self.x.set(0.0)
-        b = self.create_vector()
-        self.F(self.x, b)
-        saved.copy(self.x)
-        self.x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
-        n = b.norm()
-        b.destroy()
-        return n
-
-    def reset(self):
-        """Back to the undeformed state."""
-        self.x.set(0.0)
-        compat.scatter_forward(self.u)
-
-    def save_state(self):
-        return self.x.copy()
-
-    def scale_state(self, factor):
-        self.x.scale(factor)
-        compat.scatter_forward(self.u)
-
-    def restore_state(self, state):
-        if state is None:
-            self.reset()
-        else:
-            state.copy(self.x)
-            compat.scatter_forward(self.u)
-
-    # -- the eigenproblem ---------------------------------------------------------------
-    def operators(self, omega):
-        """(K, G or None, M) of (K + λG + λ²M)φ = 0 about the current state at speed omega."""
-        self.set_speed(omega)
-        self.x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
-        K = self._matrix("tangent", 1.0)
-        if "mass" not in self._mats:
-            self._matrix("mass", 0.0)           # constant: assembled once
-        M = self._mats["mass"]
-        G = self._matrix("gyroscopic", 0.0) if self.effects.needs_gyroscopic(omega) else None
-        return K, G, M
-
-    def stiffness_quadratic(self, vec):
-        """vᵀKv as ∫ (second variation of the potential)(v, v) dA: an integral of the local energy
-        density of v, free of the cancellation in Σ K_ij v_i v_j (see solvers.eigen.rayleigh_refine)."""
-        if "stiffness_quadratic" not in self._forms:
-            self._phi = compat.function(self.V, "phi")
-            du, dw = self._ufl["tangent"].arguments()
-            self._ufl["stiffness_quadratic"] = ufl.replace(self._ufl["tangent"], {du: self._phi, dw: self._phi})
-        a = self.form("stiffness_quadratic")
-        vec.copy(compat.petsc_vec(self._phi))
-        compat.scatter_forward(self._phi)
-        self._count("stiffness_quadratic")
-        return self.comm.allreduce(compat.assemble_scalar(a), op=MPI.SUM)
-
-    def lumped_mass(self):
-        """Row sums of M on the owned dofs (u₀: ρh∫φᵢ, δd: ρh³/12∫φᵢ; zero on the clamped rows)."""
-        if not hasattr(self, "_lumped"):
-            M = self._mats.get("mass") or self._matrix("mass", 0.0)
-            ones, rowsum = M.createVecs()
-            ones.set(1.0)
-            M.mult(ones, rowsum)
-            self._lumped = rowsum.getArray(readonly=True).copy()
-            ones.destroy(), rowsum.destroy()
-        return self._lumped
 
     # -- naming and following modes -------------------------------------------------------
     def _labelling_data(self):
@@ -246,12 +127,5 @@ class PlateDirector:
         sig = signature_from_fit(fit)
         return shares_from_fit(total, fit), sig, family_parts(sig)
 
-    def modal_energy_shares(self, vector):
-        return self.mode_data(vector)[0]
 
-    def label(self, vector):
-        return label_from_shares(self.modal_energy_shares(vector))
 
-    def mode_inner(self, x, y):
-        """xᴴWy with W the lumped mass (u₀: ρh∫φᵢ, δd: ρh³/12∫φᵢ): the MAC weight of full vectors (collective)."""
-        return self.comm.allreduce(np.vdot(x, self.lumped_mass() * y), op=MPI.SUM)
