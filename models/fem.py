@@ -10,6 +10,7 @@ the model states a sweep needs, and the cancellation-free vᵀKv of the Rayleigh
 """
 import time
 
+import numpy as np
 import ufl
 from mpi4py import MPI
 from petsc4py import PETSc
@@ -141,6 +142,19 @@ class FiniteElementModel:
             self._lumped = rowsum.getArray(readonly=True).copy()
             ones.destroy(), rowsum.destroy()
         return self._lumped
+
+    # -- mode shapes for output (rotblade/modeshapes.py) ------------------------------------
+    def mode_output_space(self):
+        """The space mode shapes are written in: a displacement field with 3 components."""
+        return self.V
+
+    def mode_displacement(self, vector):
+        """(owned nodes, 3) displacement of a mode vector, global components."""
+        return np.asarray(vector).reshape(-1, 3)
+
+    def mode_points(self):
+        """(owned nodes, 3) reference positions of the nodes of mode_output_space(), global."""
+        return compat.owned_dof_coordinates(self.V)
 
     def modal_energy_shares(self, vector):
         return self.mode_data(vector)[0]

@@ -112,6 +112,20 @@ class PlateDirector(FiniteElementModel):
             self._label_data = (gather(pts), gather(wts), labelling_frame(self.blade, self.rotation), a)
         return self._label_data
 
+    def mode_output_space(self):
+        """The mid-surface displacement u₀ (3 components, the same degree and nodes as U)."""
+        if not hasattr(self, "_V3"):
+            self._V3 = compat.vector_space(self.mesh, self.degree, dim=3)
+        return self._V3
+
+    def mode_displacement(self, vector):
+        return np.asarray(vector).reshape(-1, 6)[:, :3]
+
+    def mode_points(self):
+        xy = compat.owned_dof_coordinates(self.V)[:, :2]
+        Qm = self.blade.frame()
+        return np.asarray(self.blade.root) + xy @ Qm[:, :2].T
+
     def _label_displacements(self, vector):
         """u₀ ∓ a δd at the two points of each owned node (the order of _labelling_data), gathered."""
         a = self._labelling_data()[3]

@@ -64,6 +64,8 @@ def _parser():
 
 
 def main(argv=None):
+    import logging
+    logging.getLogger().setLevel(logging.WARNING)    # the JIT's C-compiler log is INFO noise
     argv = list(sys.argv[1:] if argv is None else argv)
     own, petsc_args = split_petsc_options(argv)
     args = _parser().parse_args(own)

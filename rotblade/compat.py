@@ -184,7 +184,7 @@ class ModeFields:
         mesh = V.mesh
         self.names = list(names)
         self.fields = {n: function(V, n) for n in self.names}
-        V1 = vector_space(mesh, 1)
+        V1 = vector_space(mesh, 1, dim=V.dofmap.index_map_bs)
         self.p1 = {n: function(V1, n) for n in self.names}
         self.paths = [str(stem) + ".xdmf"]
         self.xdmf = dolfinx.io.XDMFFile(comm, self.paths[0], "w")

@@ -50,11 +50,12 @@ class ModeShapeWriter:
         n = len(modes)
         names = [f"mode{j}_{part}" for j in range(1, n + 1) for part in ("re", "im")]
         if name not in self._continuum:
-            self._continuum[name] = compat.ModeFields(self.comm, model.V, self.out / f"{name}_modes", names)
+            self._continuum[name] = compat.ModeFields(self.comm, model.mode_output_space(),
+                                                      self.out / f"{name}_modes", names)
         w = self._continuum[name]
         arrays = {}
         for j, mode in enumerate(modes, start=1):
-            u = mode.vector.reshape(-1, 3)
+            u = model.mode_displacement(mode.vector)
             # one scale for the whole (distributed) vector: its largest entry across ranks
             flat = u.reshape(-1)
             i = int(np.argmax(np.abs(flat))) if flat.size else 0
@@ -134,14 +135,13 @@ def plot_modes(model, name, omega, modes, mode_dicts, path, count=4):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from rotblade import compat
     comm = model.comm
-    X = np.concatenate(comm.allgather(compat.owned_dof_coordinates(model.V)))
+    X = np.concatenate(comm.allgather(model.mode_points()))
     Xl = model.blade.to_local(X)
     fig = plt.figure(figsize=(11, 7))
     L = model.blade.length
     for j, (mode, md) in enumerate(zip(modes[:count], mode_dicts[:count]), start=1):
-        u = np.concatenate(comm.allgather(mode.vector.reshape(-1, 3)))
+        u = np.concatenate(comm.allgather(model.mode_displacement(mode.vector)))
         u = normalise(u) @ model.blade.frame()          # to blade components
         d = 0.15 * L * u.real
         ax = fig.add_subplot(2, 2, j, projection="3d")

@@ -17,21 +17,24 @@ def written(tmp_path_factory):
     scene = write_toml(tmp / "s.toml", paper_scene(
         rotation={"speed_fractions": SPEEDS}, output={"modes": MODES},
         model=[{"name": "solid3d", "type": "solid3d", "degree": 2, "resolution": [20, 2, 1]},
+               {"name": "plate", "type": "plate", "degree": 2, "resolution": [20, 2]},
                {"name": "gebt", "type": "gebt", "resolution": 4, "order": 3}]))
     r = run_cli(["run", str(scene), "--out", str(tmp / "o"), "--modes-out", str(tmp / "m"), "--quiet"])
     assert r.returncode == 0, r.stderr
     return tmp / "m"
 
 
-def test_solid_modes_xdmf_has_real_and_imaginary_parts_per_speed(written):
-    """XDMF + HDF5 (read with h5py): 2 fields (re, im) per mode, one time step per speed (t = Ω)."""
+@pytest.mark.parametrize("model", ["solid3d", "plate"])
+def test_continuum_modes_xdmf_has_real_and_imaginary_parts_per_speed(written, model):
+    """XDMF + HDF5 (read with h5py): 2 fields (re, im) per mode, one time step per speed (t = Ω),
+    3 displacement components per node (the plate: its mid-surface displacement)."""
     h5py = pytest.importorskip("h5py")
-    root = ET.parse(written / "solid3d_modes.xdmf").getroot()
+    root = ET.parse(written / f"{model}_modes.xdmf").getroot()
     collections = [g for g in root.iter("Grid") if g.get("CollectionType") == "Temporal"]
     names = sorted(g.get("Name") for g in collections)
     assert names == sorted(f"mode{j}_{p}" for j in range(1, MODES + 1) for p in ("re", "im"))
     n_points = int(next(root.iter("Geometry"))[0].get("Dimensions").split()[0])
-    with h5py.File(written / "solid3d_modes.h5", "r") as h5:
+    with h5py.File(written / f"{model}_modes.h5", "r") as h5:
         for g in collections:
             steps = g.findall("Grid")
             times = [float(s.find("Time").get("Value")) for s in steps]
@@ -42,7 +45,7 @@ def test_solid_modes_xdmf_has_real_and_imaginary_parts_per_speed(written):
                 assert data.shape == (n_points, 3) and np.all(np.isfinite(data))
                 if g.get("Name").endswith("_re"):
                     assert 0.5 < np.abs(data).max() <= 1.0 + 1e-12      # normalised to max |u| = 1
-    assert (written / "solid3d_modes.png").read_bytes()[:4] == b"\x89PNG"
+    assert (written / f"{model}_modes.png").read_bytes()[:4] == b"\x89PNG"
 
 
 def test_beam_modes_vtk_series(written):
@@ -59,7 +62,7 @@ def test_beam_modes_vtk_series(written):
 
 def test_modes_index_records_speed_frequency_and_label(written):
     index = json.loads((written / "modes.json").read_text())
-    assert len(index) == 2 * len(SPEEDS) * MODES
+    assert len(index) == 3 * len(SPEEDS) * MODES
     e = index[0]
     assert {"model", "omega", "mode", "label", "frequency_rad_s", "frequency_hz", "files", "fields"} <= set(e)
     assert e["label"] in ("flap", "lag", "torsion", "axial")
