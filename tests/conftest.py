@@ -113,3 +113,18 @@ def flap_lag(modes):
     """(first flap, second flap, first lag) of one speed's modes [rad/s]."""
     flap, lag = family_frequencies(modes, "flap"), family_frequencies(modes, "lag")
     return flap[0], flap[1], lag[0]
+
+
+def assert_mpi_equals_serial(tmp_path, raw, rtol=1e-8):
+    """`rotblade run` of scene dict `raw` serially and under mpirun -n 2: the same models, speeds,
+    mode numbers and labels, and the same frequencies to `rtol`."""
+    import csv
+    import numpy as np
+    scene = write_toml(tmp_path / "mpi_scene.toml", raw)
+    rows = {}
+    for n in (1, 2):
+        r = run_cli(["run", str(scene), "--out", str(tmp_path / f"o{n}"), "--quiet"], mpi=n)
+        assert r.returncode == 0, r.stderr
+        rows[n] = list(csv.reader(open(tmp_path / f"o{n}" / "frequencies.csv")))[1:]
+    assert rows[1] and [x[:4] for x in rows[1]] == [x[:4] for x in rows[2]]   # model, omega, mode, label
+    np.testing.assert_allclose([float(x[4]) for x in rows[2]], [float(x[4]) for x in rows[1]], rtol=rtol)

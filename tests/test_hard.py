@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import hard_cases as hc
-from conftest import paper_scene, run_cli, write_toml
+from conftest import assert_mpi_equals_serial, paper_scene, run_cli, write_toml
 
 pytestmark = pytest.mark.hard
 ANCF80 = [dict(m, resolution=80) for m in hc.BEAMS[1:]]
@@ -149,11 +149,4 @@ def test_9_mpi_two_ranks_equal_serial_for_the_solid_and_the_plate(tmp_path, case
                           model=[dict(hc.SOLID, resolution=[40, 2, 2]), models[1]], output={"modes": 4})
     else:
         raw = paper_scene(rotation={"speed_fractions": [0.0, 1e-6, 5.0]}, model=models, output={"modes": 4})
-    scene = write_toml(tmp_path / "s.toml", raw)
-    rows = {}
-    for n in (1, 2):
-        r = run_cli(["run", str(scene), "--out", str(tmp_path / f"o{n}"), "--quiet"], mpi=n)
-        assert r.returncode == 0, r.stderr
-        rows[n] = list(csv.reader(open(tmp_path / f"o{n}" / "frequencies.csv")))[1:]
-    assert [x[:4] for x in rows[1]] == [x[:4] for x in rows[2]]
-    np.testing.assert_allclose([float(x[4]) for x in rows[2]], [float(x[4]) for x in rows[1]], rtol=1e-8)
+    assert_mpi_equals_serial(tmp_path, raw)

@@ -1,10 +1,9 @@
 """Invariants of the 3D solid: frame (a rotated scene), units (mm-t-s), MPI size."""
-import csv
 
 import numpy as np
 import pytest
 
-from conftest import paper_scene, run_cli, run_study, write_toml
+from conftest import assert_mpi_equals_serial, paper_scene, run_study
 
 SPEEDS = [0.0, 0.5, 1.0]
 
@@ -60,11 +59,4 @@ def test_mm_tonne_second_units_give_the_same_frequencies(reference):
 @pytest.mark.mpi
 def test_mpi_two_ranks_equal_serial(tmp_path):
     """mpirun -n 2 rotblade run gives the serial frequencies to 1e-8 relative."""
-    scene = write_toml(tmp_path / "s.toml", paper_scene(rotation={"speed_fractions": SPEEDS}))
-    out = {}
-    for n in (1, 2):
-        r = run_cli(["run", str(scene), "--out", str(tmp_path / f"o{n}"), "--quiet"], mpi=n)
-        assert r.returncode == 0, r.stderr
-        out[n] = list(csv.reader(open(tmp_path / f"o{n}" / "frequencies.csv")))[1:]
-    assert [r[:4] for r in out[1]] == [r[:4] for r in out[2]]     # model, omega, mode, label
-    np.testing.assert_allclose([float(r[4]) for r in out[2]], [float(r[4]) for r in out[1]], rtol=1e-8)
+    assert_mpi_equals_serial(tmp_path, paper_scene(rotation={"speed_fractions": SPEEDS}))

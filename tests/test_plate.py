@@ -8,13 +8,12 @@ References:
 * Poisson thickness locking, derived in models/PLATE_NOTES.md: with the "3d" law the bending
   modulus of the blade is E/(1 − ν²) instead of E, frequency factor 1/√(1 − ν²).
 """
-import csv
 import math
 
 import numpy as np
 import pytest
 
-from conftest import flap_lag, paper_scene, run_cli, run_study, write_toml
+from conftest import assert_mpi_equals_serial, flap_lag, paper_scene, run_study
 
 SPEEDS = [0.0, 0.5, 1.0]
 SOLID = {"name": "solid3d", "type": "solid3d", "degree": 2, "resolution": [40, 4, 1]}
@@ -321,11 +320,4 @@ def test_rotated_scene_gives_the_same_plate_frequencies():
 @pytest.mark.mpi
 def test_plate_mpi_two_ranks_equal_serial(tmp_path):
     """mpirun -n 2 rotblade run gives the serial plate frequencies to 1e-8 relative, with the same labels."""
-    scene = write_toml(tmp_path / "p.toml", paper_scene(rotation={"speed_fractions": [0.0, 1.0]}, model=[SMALL]))
-    out = {}
-    for n in (1, 2):
-        r = run_cli(["run", str(scene), "--out", str(tmp_path / f"o{n}"), "--quiet"], mpi=n)
-        assert r.returncode == 0, r.stderr
-        out[n] = list(csv.reader(open(tmp_path / f"o{n}" / "frequencies.csv")))[1:]
-    assert [r[:4] for r in out[1]] == [r[:4] for r in out[2]]     # model, omega, mode, label
-    np.testing.assert_allclose([float(r[4]) for r in out[2]], [float(r[4]) for r in out[1]], rtol=1e-8)
+    assert_mpi_equals_serial(tmp_path, paper_scene(rotation={"speed_fractions": [0.0, 1.0]}, model=[SMALL]))
