@@ -1,9 +1,10 @@
 """dolfinx plumbing shared by the UFL models (the 3D solid and the director plate).
 
 A subclass builds, in its __init__, the mesh, the space `V` with its Dirichlet conditions
-`bcs`, the displacement `u` (its PETSc vector `x`), the angular-velocity constant `Omega`
-and the UFL forms `_ufl` (residual, tangent, mass and — only if the scene asks for
-Coriolis — gyroscopic), then calls `_init_state()`.  This class compiles each form on first
+`bcs`, the displacement `u` and velocity placeholder `v`, the angular-velocity constant
+`Omega` and its energy densities, then calls `_build_forms(psi, T, dx)`, which derives the
+UFL forms `_ufl` (residual, tangent, mass and — only if the scene asks for Coriolis —
+gyroscopic) from one Lagrangian.  This class compiles each form on first
 use and counts its assemblies, offers the SNES callbacks of solvers.equilibrium, the
 operators (K, G, M) of the eigenproblem with the Dirichlet rows 1 in K and 0 in G and M,
 the model states a sweep needs, and the cancellation-free vᵀKv of the Rayleigh refinement.
@@ -16,10 +17,23 @@ from mpi4py import MPI
 from petsc4py import PETSc
 
 from rotblade import compat
+from rotblade.forms import Lagrangian, eigen_forms
 from .labels import label_from_shares
 
 
 class FiniteElementModel:
+    def _build_forms(self, psi, T, dx, extra=None):
+        """The Lagrangian ∫T − ∫ψ and its derived forms (residual, tangent, mass, and gyroscopic only
+        when the scene asks for Coriolis) from the model's energy densities; then `_init_state()`."""
+        self.lagrangian = Lagrangian(psi, T, self.u, self.v, dx)
+        du, dw = ufl.TestFunction(self.V), ufl.TrialFunction(self.V)
+        self._ufl = {"residual": self.lagrangian.residual(du), **(extra or {})}
+        K, G, M = eigen_forms(self.lagrangian, du, dw, coriolis=self.effects.coriolis)
+        self._ufl.update(tangent=K, mass=M)
+        if G is not None:
+            self._ufl["gyroscopic"] = G
+        self._init_state()
+
     def _init_state(self):
         self.compiled, self.assembled = [], {}
         self._forms, self._mats = {}, {}

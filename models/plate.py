@@ -21,7 +21,7 @@ import ufl
 from mpi4py import MPI
 
 from rotblade import compat
-from rotblade.forms import Lagrangian, RotatingFrameTerms, eigen_forms, lame_parameters
+from rotblade.forms import RotatingFrameTerms, lame_parameters
 from rotblade.forms.plate import (THICKNESS_LAWS, mid_surface_position, plate_energy_density,
                                   plate_kinetic_energy_density)
 from .fem import FiniteElementModel
@@ -70,7 +70,6 @@ class PlateDirector(FiniteElementModel):
 
         self.u = compat.function(V, "U")            # (u₀, δd): the SNES unknown
         self.v = compat.function(V, "V")            # velocity placeholder (u̇₀, δḋ): only differentiated
-        du, dw = ufl.TestFunction(V), ufl.TrialFunction(V)
         dx = ufl.dx(domain=mesh, metadata={"quadrature_degree": self.quadrature_degree})
         X0 = mid_surface_position(ufl.SpatialCoordinate(mesh), self.root, self.Q)
         lmbda, mu = lame_parameters(self.E, self.nu)
@@ -79,13 +78,7 @@ class PlateDirector(FiniteElementModel):
                                    coriolis=effects.coriolis)
         T = plate_kinetic_energy_density(self.rho, self.h, self.v, self.u, X0 - self.axis_point, self.Q,
                                          self.Omega, terms, coriolis_factor=self.coriolis_factor)
-        self.lagrangian = Lagrangian(psi, T, self.u, self.v, dx)
-        self._ufl = {"residual": self.lagrangian.residual(du), "strain_energy": self.lagrangian.Pi}
-        K, G, M = eigen_forms(self.lagrangian, du, dw, coriolis=effects.coriolis)
-        self._ufl.update(tangent=K, mass=M)
-        if G is not None:
-            self._ufl["gyroscopic"] = G
-        self._init_state()
+        self._build_forms(psi, T, dx, extra={"strain_energy": psi * dx})
         self.timings["setup"] = time.perf_counter() - t0
 
     def strain_energy(self):

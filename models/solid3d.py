@@ -13,8 +13,8 @@ import ufl
 from mpi4py import MPI
 
 from rotblade import compat
-from rotblade.forms import (Lagrangian, RotatingFrameTerms, eigen_forms,
-                            green_lagrange, kinetic_energy_density, lame_parameters, svk_energy_density)
+from rotblade.forms import (RotatingFrameTerms, green_lagrange, kinetic_energy_density, lame_parameters,
+                            svk_energy_density)
 from .fem import FiniteElementModel
 from .labels import family_parts, section_fit, shares_from_fit, signature_from_fit
 from .spec import labelling_frame
@@ -61,7 +61,6 @@ class Solid3D(FiniteElementModel):
 
         self.u = compat.function(V, "u")            # displacement (the SNES unknown)
         self.v = compat.function(V, "v")            # velocity placeholder: zero, only differentiated
-        du, dw = ufl.TestFunction(V), ufl.TrialFunction(V)
         dx = ufl.dx(domain=mesh, metadata={"quadrature_degree": self.quadrature_degree})
         X = ufl.SpatialCoordinate(mesh)
         lmbda, mu = lame_parameters(self.E, self.nu)
@@ -70,13 +69,7 @@ class Solid3D(FiniteElementModel):
                                    coriolis=effects.coriolis)
         T = kinetic_energy_density(self.rho, self.v, self.u, X - self.axis_point, self.Omega, terms,
                                    coriolis_factor=self.coriolis_factor)
-        self.lagrangian = Lagrangian(psi, T, self.u, self.v, dx)
-        self._ufl = {"residual": self.lagrangian.residual(du)}
-        K, G, M = eigen_forms(self.lagrangian, du, dw, coriolis=effects.coriolis)
-        self._ufl.update(tangent=K, mass=M)
-        if G is not None:
-            self._ufl["gyroscopic"] = G
-        self._init_state()
+        self._build_forms(psi, T, dx)
         self.timings["setup"] = time.perf_counter() - t0
 
     def _labelling_data(self):
