@@ -16,38 +16,21 @@ sys.path.insert(0, str(HERE.parent / "tests"))
 
 
 def main():
-    from mpi4py import MPI
-    from conftest import OMEGA0, paper_scene, run_cli, run_study, write_toml
-    from rotblade import compat
-    from rotblade.models.solid3d import Solid3D
-    from rotblade.scene import parse
-    from rotblade.solvers.equilibrium import EquilibriumSolver
+    from conftest import paper_scene, run_cli, run_study, write_toml
+    from hard_cases import linear_rotating_bar
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", default=str(HERE / "results"))
     out = Path(ap.parse_args().out)
     lines = ["| check | reference | measured |", "|---|---|---|"]
 
     # rotating bar (ν = 0, zero hub) at ω0, default resolution
-    sc = parse(paper_scene(effects={"poisson": False}, model=[{"name": "s", "type": "solid3d", "resolution": [80, 4, 1]}]))
-    m = Solid3D(sc.blade, sc.material, sc.rotation, sc.effects, comm=MPI.COMM_WORLD, resolution=(80, 4, 1))
-    res = EquilibriumSolver(m, MPI.COMM_WORLD).solve(OMEGA0)
-    rho, E, L = sc.material.density, sc.material.youngs_modulus, sc.blade.length
-    X = compat.owned_dof_coordinates(m.V)
-    U = m.x.getArray(readonly=True).reshape(-1, 3)
-    c = (np.abs(X[:, 1]) < 1e-12) & (np.abs(X[:, 2]) < 1e-12)
-    x, ux = X[c, 0], U[c, 0]
-    o = np.argsort(x)
-    x, ux = x[o], ux[o]
-    exact = rho * OMEGA0 ** 2 / (2 * E) * (x * L ** 2 - x ** 3 / 3)
-    inner = x > 0.05 * L
-    i = np.searchsorted(x, L / 2 - 1e-9)
-    dudx = np.polyval(np.polyder(np.polyfit(x[i:i + 3] - x[i], ux[i:i + 3], 2)), 0.0)
-    sig = rho * OMEGA0 ** 2 * (L ** 2 - (L / 2) ** 2) / 2
+    bar = linear_rotating_bar((80, 4, 1))
+    res, sig = bar["equilibrium"], bar["sigma_exact"]
     lines.append(f"| equilibrium at ω0, ν = 0: centreline u(x), x > 0.05 L | ρΩ²/(2E)(xL² − x³/3) | max rel. diff "
-                 f"{np.max(np.abs(ux[inner] / exact[inner] - 1)):.2e} ({res.iterations} Newton it., "
+                 f"{bar['u_error']:.2e} ({res.iterations} Newton it., "
                  f"‖R‖/‖R(0)‖ = {res.residual_norm / res.load_norm:.1e}) |")
-    lines.append(f"| axial stress at L/2 (E ∂u/∂x) | ρΩ²(L² − x²)/2 = {sig / 1e6:.4f} MPa | {E * dudx / 1e6:.4f} MPa "
-                 f"({abs(E * dudx / sig - 1):.2e}) |")
+    lines.append(f"| axial stress at L/2 (E ∂u/∂x) | ρΩ²(L² − x²)/2 = {sig / 1e6:.4f} MPa | {bar['sigma'] / 1e6:.4f} MPa "
+                 f"({abs(bar['sigma'] / sig - 1):.2e}) |")
 
     # spin about the span, Ω = 0.3 ω1
     base = paper_scene(blade={"length": 1.0, "width": 0.02, "thickness": 0.02},

@@ -100,31 +100,53 @@ def rotating_bar(L, rho, E, Omega):
     return lambda xx: L * sol.sol(np.asarray(xx) / L)[0]
 
 
-def axial_stretch(fraction=5.0):
-    """Case 2: tip axial displacement of the paper blade (ν = 0) against the nonlinear rotating bar."""
+def centreline_equilibrium(fraction=1.0, resolution=(40, 4, 1)):
+    """The paper blade (ν = 0, zero hub) at fraction·ω0 after the SNES equilibrium: the solver result,
+    the scene and the centreline (y = z = 0) nodes' span coordinate and axial displacement, gathered
+    over ranks and sorted along the span."""
     from mpi4py import MPI
     from rotblade import compat
     from rotblade.models.solid3d import Solid3D
     from rotblade.scene import parse
     from rotblade.solvers.equilibrium import EquilibriumSolver
+    comm = MPI.COMM_WORLD
     sc = parse(paper_scene(effects={"poisson": False}, rotation={"speed_fractions": [fraction]}))
-    m = Solid3D(sc.blade, sc.material, sc.rotation, sc.effects, comm=MPI.COMM_WORLD, degree=2,
-                resolution=(40, 4, 1))
+    m = Solid3D(sc.blade, sc.material, sc.rotation, sc.effects, comm=comm, degree=2, resolution=resolution)
     t0 = time.perf_counter()
-    res = EquilibriumSolver(m, MPI.COMM_WORLD).solve(fraction * OMEGA0)
+    res = EquilibriumSolver(m, comm).solve(fraction * OMEGA0)
     sec = time.perf_counter() - t0
-    X = np.concatenate(MPI.COMM_WORLD.allgather(compat.owned_dof_coordinates(m.V)))
-    U = np.concatenate(MPI.COMM_WORLD.allgather(m.x.getArray(readonly=True).reshape(-1, 3)))
-    L = sc.blade.length
-    tip = np.isclose(X[:, 0], L) & np.isclose(X[:, 1], 0) & np.isclose(X[:, 2], 0)
-    exact = float(rotating_bar(L, sc.material.density, sc.material.youngs_modulus, fraction * OMEGA0)(L))
-    linear = sc.material.density * (fraction * OMEGA0) ** 2 / (2 * sc.material.youngs_modulus) * (2 * L ** 3 / 3)
-    got = U[tip, 0][0]
+    X = np.concatenate(comm.allgather(compat.owned_dof_coordinates(m.V)))
+    U = np.concatenate(comm.allgather(m.x.getArray(readonly=True).reshape(-1, 3)))
+    c = (np.abs(X[:, 1]) < 1e-12) & (np.abs(X[:, 2]) < 1e-12)
+    o = np.argsort(X[c, 0])
+    return res, sc, X[c, 0][o], U[c, 0][o], sec
+
+
+def linear_rotating_bar(resolution=(40, 4, 1)):
+    """The ν = 0 equilibrium at ω0 against the linear rotating bar u(x) = ρΩ²/(2E)(xL² − x³/3) (x > 0.05 L)
+    and σ_xx(L/2) = ρΩ²(L² − x²)/2, the stress from the Q2 element right of L/2 (quadratic in x)."""
+    res, sc, x, ux, _ = centreline_equilibrium(1.0, resolution)
+    rho, E, L = sc.material.density, sc.material.youngs_modulus, sc.blade.length
+    exact = rho * OMEGA0 ** 2 / (2 * E) * (x * L ** 2 - x ** 3 / 3)
+    inner = x > 0.05 * L
+    i = np.searchsorted(x, L / 2 - 1e-9)
+    dudx = np.polyval(np.polyder(np.polyfit(x[i:i + 3] - x[i], ux[i:i + 3], 2)), 0.0)
+    sigma_exact = rho * OMEGA0 ** 2 * (L ** 2 - (L / 2) ** 2) / 2
+    return {"equilibrium": res, "u_error": float(np.max(np.abs(ux[inner] / exact[inner] - 1))),
+            "sigma": E * dudx, "sigma_exact": sigma_exact}
+
+
+def axial_stretch(fraction=5.0):
+    """Case 2: tip axial displacement of the paper blade (ν = 0) against the nonlinear rotating bar."""
+    res, sc, x, ux, sec = centreline_equilibrium(fraction)
+    L, rho, E = sc.blade.length, sc.material.density, sc.material.youngs_modulus
+    exact = float(rotating_bar(L, rho, E, fraction * OMEGA0)(L))
+    linear = rho * (fraction * OMEGA0) ** 2 / (2 * E) * (2 * L ** 3 / 3)
+    got = ux[-1]
     return [{"case": f"2: tip stretch at {fraction:g} ω0 (ν = 0)", "model": "solid3d",
              "result": f"{got * 1e3:.3f} mm ({res.iterations} Newton it.)", "error": abs(got / exact - 1),
              "reference": f"nonlinear rotating bar {exact * 1e3:.3f} mm (linear {linear * 1e3:.3f})",
-             "seconds": sec, "strain_root": sc.material.density * (fraction * OMEGA0) ** 2 * L ** 2 /
-             (2 * sc.material.youngs_modulus)}]
+             "seconds": sec, "strain_root": rho * (fraction * OMEGA0) ** 2 * L ** 2 / (2 * E)}]
 
 
 def thin(models, factors=(1, 2, 4, 10, 40)):

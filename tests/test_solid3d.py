@@ -68,29 +68,12 @@ def _solid(raw, **options):
 
 def test_equilibrium_matches_rotating_bar():
     """ν = 0, zero hub: u(x) = ρΩ²/(2E)(xL² − x³/3), σ_xx(L/2) = ρΩ²(L² − x²)/2 (analytic rotating bar)."""
-    from mpi4py import MPI
-    from rotblade import compat
-    from rotblade.solvers.equilibrium import EquilibriumSolver
-    sc, m = _solid(paper_scene(effects={"poisson": False}))
-    rho, E, L = sc.material.density, sc.material.youngs_modulus, sc.blade.length
-    res = EquilibriumSolver(m, MPI.COMM_WORLD).solve(OMEGA0)
+    from hard_cases import linear_rotating_bar
+    r = linear_rotating_bar()
+    res = r["equilibrium"]
     assert res.converged and res.residual_norm <= 1e-9 * res.load_norm
-    X = compat.owned_dof_coordinates(m.V)
-    U = m.x.getArray(readonly=True).reshape(-1, 3)
-    X, U = np.concatenate(MPI.COMM_WORLD.allgather(X)), np.concatenate(MPI.COMM_WORLD.allgather(U))
-    centre = (np.abs(X[:, 1]) < 1e-12) & (np.abs(X[:, 2]) < 1e-12)
-    x, ux = X[centre, 0], U[centre, 0]
-    order = np.argsort(x)
-    x, ux = x[order], ux[order]
-    exact = rho * OMEGA0 ** 2 / (2 * E) * (x * L ** 2 - x ** 3 / 3)
-    inner = x > 0.05 * L
-    assert np.max(np.abs(ux[inner] / exact[inner] - 1)) < 0.01
-    # axial stress at mid-span from the nodal field: the Q2 element right of L/2 is quadratic in x
-    i = np.searchsorted(x, L / 2 - 1e-9)
-    xs, us = x[i:i + 3], ux[i:i + 3]
-    dudx = np.polyval(np.polyder(np.polyfit(xs - xs[0], us, 2)), 0.0)
-    sigma_exact = rho * OMEGA0 ** 2 * (L ** 2 - (L / 2) ** 2) / 2
-    assert abs(E * dudx / sigma_exact - 1) < 0.01
+    assert r["u_error"] < 0.01
+    assert abs(r["sigma"] / r["sigma_exact"] - 1) < 0.01
 
 
 def test_spin_about_own_axis_splits_into_omega1_plus_minus_Omega():
