@@ -54,6 +54,7 @@ class Study:
         self.previous = previous or {}
         self.runs = []
         self.computed = 0           # speeds solved in this run (not taken from `previous`)
+        self._snes = {}             # model -> its EquilibriumSolver (one SNES per model, reused across speeds)
 
     @property
     def failures(self):
@@ -130,9 +131,9 @@ class Study:
             if hasattr(model, "solve_equilibrium"):           # numpy models own their Newton
                 eq = model.solve_equilibrium(omega)
             elif effects.geometric_nonlinearity:
-                if not hasattr(model, "_equilibrium_solver"):
-                    model._equilibrium_solver = EquilibriumSolver(model, self.comm)
-                eq = model._equilibrium_solver.solve(omega, previous_omega)
+                if model not in self._snes:
+                    self._snes[model] = EquilibriumSolver(model, self.comm)
+                eq = self._snes[model].solve(omega, previous_omega)
             else:
                 eq = solve_linear(model, self.comm, omega)
             result.equilibrium = dict(vars(eq))
