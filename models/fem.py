@@ -100,6 +100,7 @@ class FiniteElementModel:
     def _init_state(self):
         self.compiled, self.assembled = [], {}
         self._forms, self._mats = {}, {}
+        self._gyroscopic_speed = None               # the ω of the kept G (operators)
         self.x = compat.petsc_vec(self.u)           # SNES works on the displacement in place
         self._prestressed = False                   # u_L set by set_prestress (linear prestress)
 
@@ -252,8 +253,31 @@ class FiniteElementModel:
         if "mass" not in self._mats:
             self._matrix("mass", 0.0)           # constant: assembled once
         M = self._mats["mass"]
-        G = self._matrix("gyroscopic", 0.0) if self.effects.needs_gyroscopic(omega) else None
+        G = self._gyroscopic() if self.effects.needs_gyroscopic(omega) else None
         return K, G, M
+
+    def _gyroscopic(self):
+        """G at the current speed.  G = B − Bᵀ, B = ∂²T/∂u̇∂u, is linear in Ω (T is quadratic in the
+        velocity u̇ + Ω × x); where its form has no coefficient of the state (the solid; the plate, whose
+        x is linear in its dofs; not a tip body that turns with the tip) it is also independent of u,
+        so after its first assembly each speed only rescales it: G(ω) = (ω/ω₁) G(ω₁)."""
+        name, omega = "gyroscopic", self.omega
+        kept = getattr(self, "_gyroscopic_speed", None)
+        if kept and name in self._mats and self._state_free(name):
+            if omega != kept:
+                self._mats[name].scale(omega / kept)
+                self._gyroscopic_speed = omega
+            return self._mats[name]
+        self._gyroscopic_speed = omega if omega != 0.0 else None
+        return self._matrix(name, 0.0)
+
+    def _state_free(self, name):
+        """Whether form `name` does not depend on the state u (UFL: u is none of its coefficients)."""
+        if not hasattr(self, "_free_of_state"):
+            self._free_of_state = {}
+        if name not in self._free_of_state:
+            self._free_of_state[name] = self.u not in self._ufl[name].coefficients()
+        return self._free_of_state[name]
 
     def stiffness_quadratic(self, vec):
         """vᵀKv as ∫ (second variation of the potential)(v, v) dV: an integral of the local energy

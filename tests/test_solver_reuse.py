@@ -65,3 +65,38 @@ def test_from_rest_one_lu_for_the_newton_and_one_for_the_modes():
     (ref, lu_ref, its_ref, _), = _sweep(["-equilibrium_snes_mf_operator", "false"], fractions=[1.0])
     assert lu[0] == 2 and lu_ref[0] == its_ref + 1
     np.testing.assert_allclose(freqs, ref, rtol=1e-10, atol=0)
+
+
+def _gyroscopic_after_a_sweep(model, speeds):
+    """G at the last of `speeds` as the sweep leaves it (assembled at the first speed, rescaled after)
+    and a fresh assembly of its form at that speed, in the same state."""
+    for omega in speeds:
+        _, G, _ = model.operators(omega)
+    fresh = G.duplicate()
+    from rotblade import compat
+    compat.assemble_matrix(fresh, model.form("gyroscopic"), model.bcs, 0.0)
+    return G, fresh
+
+
+@pytest.mark.parametrize("case", ["solid", "plate_with_tip_body"])
+def test_the_rescaled_coriolis_matrix_is_the_assembled_one(case):
+    """G = B − Bᵀ is linear in Ω and, for the solid and the plate (a tip body riding on the face too),
+    independent of the state (models/fem.py `_gyroscopic`): assembled once, rescaled for every later
+    speed; it equals a fresh assembly at the sweep's last speed to round-off, with the state deformed."""
+    from rotblade.registry import build
+    solid = case == "solid"
+    extra = {} if solid else {"tip_mass": {"mass": 0.5, "offset": [0.0, 0.01, 0.0]}}
+    sc = parse(paper_scene(rotation={"speed_fractions": [0.0, 1.0]}, **extra,
+                           model=[{"name": "m", "type": "solid3d" if solid else "plate",
+                                   "resolution": [8, 2, 1] if solid else [8, 2]}]))
+    model = build(sc.models[0], sc, MPI.COMM_WORLD)
+    model.x.setRandom()                          # a deformed state: G must not depend on it
+    model.x.scale(1e-3)
+    assert model._state_free("gyroscopic")
+    n0 = model.assembled.get("gyroscopic", 0)
+    G, fresh = _gyroscopic_after_a_sweep(model, [0.3 * OMEGA0, 0.8 * OMEGA0, 2.5 * OMEGA0])
+    assert model.assembled["gyroscopic"] - n0 == 1        # the sweep's three speeds: one assembly
+    diff = G.copy()
+    diff.axpy(-1.0, fresh)
+    assert diff.norm() <= 1e-14 * fresh.norm(), diff.norm() / fresh.norm()
+    assert fresh.norm() > 0.0
