@@ -8,7 +8,7 @@ Data flow of one speed Ω (rotblade/study.py):
                  → operators(Ω) = (K, G or None, M) about the equilibrium (linear prestress: the
                    undeformed state, K = K(0) + K_σ of the linear stresses)
                  → solvers.eigen.solve_modes(K, M, G) → Modes
-                 → mode_data(vector) = (energy shares, signature, family parts) → labels, tracking
+                 → modes_data(vectors) = [(energy shares, signature, family parts)] → labels, tracking
 
 A new model type implements this Protocol (see docs/architecture.md for the thirty lines it
 takes) and registers a builder in rotblade/registry.py.
@@ -60,7 +60,7 @@ class Model(Protocol):
 
     # the eigenproblem and its modes ---------------------------------------------------------
     def operators(self, omega: float) -> Tuple[Any, Any, Any]: ...
-    def mode_data(self, vector: Any) -> Tuple[dict, Any, dict]: ...
+    def modes_data(self, vectors: Any) -> list: ...    # columns → [(energy shares, signature, family parts)]
 
     def conditioning_advice(self) -> str: ...          # what to change when K/M is too ill-conditioned
 

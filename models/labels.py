@@ -95,16 +95,16 @@ def section_fit(points, displacement, weights, frame, sections=None):
     return (sections or Sections(points, weights, frame)).fit(displacement)
 
 
-def shares_from_fit(total, fit):
-    """Kinetic-energy share of each family."""
-    if total == 0.0 or fit["m"].size == 0:
-        return dict.fromkeys(Family, 0.0)
+#: the section motions of a fit (Sections.fit), each (n,) for one mode or (n, k) for k modes
+MOTIONS = ("a", "v", "w", "b", "c", "theta")
+
+
+def _motion_energies(totals, fit):
+    """(6, k): Σ w|x|² per motion (a, v, b, w, c, θ) of each of k modes over its total, for motions (n, k)."""
     m, Iy, Iz = fit["m"], fit["Iy"], fit["Iz"]
-    X = np.stack([fit[k] for k in ("a", "v", "b", "w", "c", "theta")])
-    W = np.stack([m, m, Iy, m, Iz, Iy + Iz])
-    e = np.einsum("ij,ij->i", W, X.real * X.real + X.imag * X.imag) / total   # Σ w|x|² per motion
-    return {Family.FLAP: float(e[3] + e[4]), Family.LAG: float(e[1] + e[2]), Family.TORSION: float(e[5]),
-            Family.AXIAL: float(e[0])}
+    X = np.stack([fit[k] for k in ("a", "v", "b", "w", "c", "theta")])        # (6, n, k)
+    W = np.stack([m, m, Iy, m, Iz, Iy + Iz])                                  # (6, n)
+    return np.einsum("ij,ijk->ik", W, X.real * X.real + X.imag * X.imag) / np.asarray(totals, dtype=float)
 
 
 @functools.lru_cache(maxsize=64)
@@ -113,20 +113,37 @@ def _signature_sections(n, stations):
     return np.unique(np.linspace(0, n - 1, min(stations, n)).round().astype(int))
 
 
-def signature_from_fit(fit, stations=SIGNATURE_STATIONS):
-    """Mass-weighted section motion at ≤ `stations` sections, flattened: |sig|² ≈ the fitted kinetic energy."""
+def _signatures(fit, stations=SIGNATURE_STATIONS):
+    """(6 × stations, k): each mode's mass-weighted section motion at ≤ `stations` sections, flattened."""
     idx = _signature_sections(fit["m"].size, stations)
     m, Iy, Iz = fit["m"][idx], fit["Iy"][idx], fit["Iz"][idx]
-    parts = [np.sqrt(m) * fit["a"][idx], np.sqrt(m) * fit["v"][idx], np.sqrt(m) * fit["w"][idx],
-             np.sqrt(Iy) * fit["b"][idx], np.sqrt(Iz) * fit["c"][idx], np.sqrt(Iy + Iz) * fit["theta"][idx]]
-    return np.concatenate(parts).astype(complex)
+    weights = np.sqrt(np.concatenate([m, m, m, Iy, Iz, Iy + Iz]))[:, None]
+    motion = np.concatenate([fit[k][idx] for k in MOTIONS])
+    return (weights * motion).astype(complex)
 
 
-def describe(total, fit):
-    """(energy shares, signature, family parts) of a mode from its section motion: what every model's
-    mode_data returns (models/interface.py)."""
-    signature = signature_from_fit(fit)
-    return shares_from_fit(total, fit), signature, family_parts(signature)
+def stack_fits(fits):
+    """(totals (k,), one fit with motions (n, k)) from k one-mode (total, fit) pairs on the same sections."""
+    totals = np.array([t for t, _ in fits], dtype=float)
+    first = fits[0][1]
+    fit = {k: (np.stack([f[k] for _, f in fits], axis=-1) if k in MOTIONS else v) for k, v in first.items()}
+    return totals, fit
+
+
+def describe_many(totals, fit):
+    """[(energy shares, signature, family parts)] of k modes from their section motions (n, k) and
+    totals (k,), in one pass of array operations: what every model's modes_data returns
+    (models/interface.py)."""
+    totals = np.asarray(totals, dtype=float)
+    if fit["m"].size == 0:
+        e = np.zeros((6, totals.size))
+    else:
+        e = _motion_energies(np.where(totals == 0.0, 1.0, totals), fit) * (totals != 0.0)
+    flap, lag, torsion, axial = e[3] + e[4], e[1] + e[2], e[5], e[0]
+    signatures = _signatures(fit)
+    return [({Family.FLAP: float(flap[j]), Family.LAG: float(lag[j]), Family.TORSION: float(torsion[j]),
+              Family.AXIAL: float(axial[j])}, signatures[:, j], family_parts(signatures[:, j]))
+            for j in range(totals.size)]
 
 
 def family_parts(signature):

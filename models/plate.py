@@ -28,7 +28,7 @@ from rotblade.forms.plate import (mid_surface_position, plate_edge_kinetic_energ
                                   plate_kinetic_energy_density, station_interpolant, strain_through_thickness,
                                   thickness_strains, twisted_reference)
 from .fem import FiniteElementModel
-from .labels import describe, section_fit
+from .labels import describe_many, section_fit, stack_fits
 from .solid3d import thinnest
 from .spec import labelling_frame
 from .tip import density, face_density
@@ -207,11 +207,12 @@ class PlateDirector(FiniteElementModel):
         u0, dd = Uv[:, :3], Uv[:, 3:]
         return np.concatenate(self.comm.allgather(np.concatenate([u0 - a * dd, u0 + a * dd])))
 
-    def mode_data(self, vector):
-        """Kinetic-energy shares {flap, lag, torsion, axial}, signature and family parts
-        (models/labels.py) of a mode, from the owned part of its vector (collective)."""
+    def modes_data(self, vectors):
+        """[(kinetic-energy shares {flap, lag, torsion, axial}, signature, family parts)] (models/labels.py)
+        of the modes, the columns of `vectors` (their owned parts; collective)."""
         pts, wts, frame, _ = self._labelling_data()
-        return describe(*section_fit(pts, self._label_displacements(vector), wts, frame))
+        return describe_many(*stack_fits([section_fit(pts, self._label_displacements(v), wts, frame)
+                                          for v in np.asarray(vectors).T]))
 
 
 

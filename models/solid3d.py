@@ -16,7 +16,7 @@ from rotblade import compat
 from rotblade.forms import (RotatingFrameTerms, green_lagrange, kinetic_energy_density, lame_parameters,
                             svk_energy_density)
 from .fem import FiniteElementModel
-from .labels import describe, section_fit
+from .labels import describe_many, section_fit, stack_fits
 from .spec import labelling_frame
 from .tip import density, face_density, section_axes
 
@@ -145,11 +145,12 @@ class Solid3D(FiniteElementModel):
             self._label_data = (pts, wts, labelling_frame(self.blade, self.rotation))
         return self._label_data
 
-    def mode_data(self, vector):
-        """Kinetic-energy shares {flap, lag, torsion, axial}, signature and family parts
-        (models/labels.py) of a mode, from the owned part of its vector (collective)."""
+    def modes_data(self, vectors):
+        """[(kinetic-energy shares {flap, lag, torsion, axial}, signature, family parts)] (models/labels.py)
+        of the modes, the columns of `vectors` (their owned parts; collective)."""
         pts, wts, frame = self._labelling_data()
-        U = np.concatenate(self.comm.allgather(np.asarray(vector).reshape(-1, 3)))
-        return describe(*section_fit(pts, U, wts, frame))
+        V = np.asarray(vectors)
+        U = np.concatenate(self.comm.allgather(V.reshape(-1, 3, V.shape[1])))
+        return describe_many(*stack_fits([section_fit(pts, U[:, :, j], wts, frame) for j in range(V.shape[1])]))
 
 

@@ -132,13 +132,15 @@ class SpeedSolver:
 def label_modes(model, modes):
     """Number, label, energy shares and signature of each mode (a degenerate cluster first rotated
     into a basis that separates the families, models/labels.align_degenerate)."""
-    data = [model.mode_data(m.vector) for m in modes]
+    if not modes:
+        return modes
+    data = model.modes_data(np.column_stack([m.vector for m in modes]))
     for cluster, R in align_degenerate([m.frequency_rad_s for m in modes], [d[1] for d in data],
                                        [d[2] for d in data]):
         vectors = np.column_stack([modes[i].vector for i in cluster]) @ R
-        for c, i in enumerate(cluster):
+        for c, (i, d) in enumerate(zip(cluster, model.modes_data(vectors))):
             modes[i].vector = vectors[:, c]
-            data[i] = model.mode_data(modes[i].vector)
+            data[i] = d
     for i, (mode, (shares, signature, _)) in enumerate(zip(modes, data), start=1):
         mode.number, mode.energy_shares, mode.signature = i, shares, signature
         mode.label, mode.label_share = dominant(shares)

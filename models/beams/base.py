@@ -30,7 +30,7 @@ import numpy as np
 from mpi4py import MPI
 from petsc4py import PETSc
 
-from ..labels import describe
+from ..labels import describe_many, stack_fits
 from ..spec import Blade, Effects, Rotation, labelling_frame
 from ..strain import largest_principal
 
@@ -257,10 +257,15 @@ class BeamModel(abc.ABC):
             self._state_mass = (q, self.mass_matrix(q))
         return self._state_mass[1]
 
-    def mode_data(self, vector):
-        """(energy shares, signature, family parts) of a mode, from the rigid motion of its sections
-        (models/labels.py), as for every model."""
-        return describe(*self._section_fit(np.asarray(vector)))
+    def modes_data(self, vectors):
+        """[(energy shares, signature, family parts)] of the modes, the columns of `vectors`, from the
+        rigid motion of their sections (models/labels.py), as for every model."""
+        return describe_many(*self._section_fits(np.asarray(vectors)))
+
+    def _section_fits(self, vectors):
+        """(totals (k,), fit with motions (n, k)) of the columns of `vectors`: _section_fit of each (a model
+        with a batched fit overrides this)."""
+        return stack_fits([self._section_fit(v) for v in vectors.T])
 
     def conditioning_advice(self):
         return "use fewer elements"

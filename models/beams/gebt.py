@@ -1047,6 +1047,20 @@ class GEBT(BeamModel):
         fit = dict(fixed, a=du[:, 0], v=du[:, 1], w=du[:, 2], b=-psi[:, 2], c=psi[:, 1], theta=psi[:, 0])
         return float(np.real(np.vdot(phi, self.state_mass() @ phi))), fit
 
+    def _section_fits(self, vectors):
+        """_section_fit of every column of `vectors` in one product per map (the closed-form path)."""
+        if self.differentiation == "jets":
+            return super()._section_fits(vectors)
+        Z, HtF, F, fixed = self._section_fit_maps()
+        full = np.zeros((self.nfull, vectors.shape[1]), dtype=complex)
+        full[self.free] = vectors
+        z = (Z @ full).reshape(-1, 6, vectors.shape[1])                     # [u, δc] at the points, per mode
+        du = np.einsum("pik,ij->pjk", z[:, :3], F)
+        psi = np.einsum("pik,pij->pjk", z[:, 3:], HtF)                      # (H δc)ᵀ F
+        fit = dict(fixed, a=du[:, 0], v=du[:, 1], w=du[:, 2], b=-psi[:, 2], c=psi[:, 1], theta=psi[:, 0])
+        totals = np.real(np.einsum("ik,ik->k", vectors.conj(), self.state_mass() @ vectors))
+        return totals, fit
+
     def _section_fit_maps(self):
         """What _section_fit needs of the model and its state, kept while the state does not change (the
         modes of one speed share it): Z, all coordinates → [u, c] at every inertia point (P·6, nfull);
