@@ -73,3 +73,21 @@ def test_predictor_scales_by_the_load_ratio_unless_that_raises_the_residual(cone
     study.predict(model, OMEGA0, 0.5 * OMEGA0)
     expected = model.q_ref + (4.0 if scaled else 1.0) * (before - model.q_ref)
     assert np.allclose(model.q, expected, rtol=1e-14, atol=0)
+
+
+@pytest.mark.parametrize("spec", EVERY_TYPE, ids=[m["type"] for m in EVERY_TYPE])
+def test_the_modes_described_together_are_each_described_alone(spec):
+    """modes_data(V) of a speed's modes as columns (one pass: models/labels.describe_many, GEBT's batched
+    section fit) gives every mode the shares and signature it has as a column of its own."""
+    import numpy as np
+    from mpi4py import MPI
+    scene = parse(paper_scene(model=[spec]))
+    model = registry.build(scene.models[0], scene, MPI.COMM_WORLD)
+    modes = study.modes_at(model, OMEGA0, 5)
+    V = np.column_stack([m.vector for m in modes])
+    together = model.modes_data(V)
+    for j, (shares, signature, parts) in enumerate(together):
+        alone = model.modes_data(V[:, j:j + 1])[0]
+        assert shares == pytest.approx(alone[0], rel=1e-13, abs=1e-15)
+        np.testing.assert_allclose(signature, alone[1], rtol=1e-13, atol=1e-15 * np.abs(signature).max())
+        assert sum(shares.values()) <= 1.0 + 1e-12 and max(shares.values()) > 0.5
