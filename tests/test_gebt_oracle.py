@@ -145,3 +145,17 @@ def test_tangent_kept_from_the_residual_is_the_fresh_one():
     K2 = m.tangent(q, OMEGA0)
     m._kept_tangent = None
     assert np.array_equal(K2, m.tangent(q, OMEGA0))
+
+
+@pytest.mark.parametrize("effects", EFFECTS)
+@pytest.mark.parametrize("case", CASES)
+def test_potential_at_rest_is_pi_minus_omega_squared_t0(case, effects):
+    """From rest the element gradient and Hessian are Π's at the reference and T₀'s at Ω = 1 kept and
+    combined as Π − Ω²T₀(·; 1) (gebt._potential_at_rest): the closed form at the reference to round-off,
+    at several speeds after one set-up (offsets, an oblique axis, a tip body, spin softening on and off)."""
+    m = CASES[case](EFFECTS[effects])
+    for omega in (0.3 * OMEGA0, OMEGA0, 7.0 * OMEGA0):
+        re, ke = m._potential_at_rest(omega)
+        rd, kd = m._potential_closed(m.q_ref, omega)
+        assert relative(re, rd) <= TOL and relative(ke, kd) <= TOL, (relative(re, rd), relative(ke, kd))
+        assert np.linalg.norm(rd) > 0.0

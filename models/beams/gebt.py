@@ -887,9 +887,9 @@ class GEBT(BeamModel):
                                    @ np.swapaxes(dR.reshape(flat), -1, -2))
         return np.concatenate([gu, gc], axis=-1), H
 
-    def _potential_closed(self, q, omega, hessian=True):
+    def _potential_closed(self, q, omega, hessian=True, elastic=True):
         """Element gradient and Hessian of Π − T₀ (E, nloc), (E, nloc, nloc): _potential_jets' result
-        from the closed-form point derivatives (the default path)."""
+        from the closed-form point derivatives (the default path); of −T₀ alone without `elastic`."""
         xe = self._element_dofs(q)
         zs = np.einsum("qvn,en->eqv", self.Bs, xe)
         order, Qs = 2 if hessian else 1, zs.shape[1]
@@ -899,6 +899,8 @@ class GEBT(BeamModel):
                            order)
         g, h = self._strain_energy_closed(zs, hessian, {n: a[:, :Qs] for n, a in k.items()})
         re, ke = self._pull_back(self.Bs, self.ws, g, h)
+        if not elastic:
+            re, ke = np.zeros_like(re), None if ke is None else np.zeros_like(ke)
         if omega != 0.0:
             for pts in self.inertia_sets:
                 own = pts is self.inertia and np.array_equal(pts.elements, np.arange(self.resolution))
@@ -912,8 +914,25 @@ class GEBT(BeamModel):
         return re, ke
 
     def _potential(self, q, omega, hessian=True):
-        f = self._potential_jets if self.differentiation == "jets" else self._potential_closed
-        return f(np.asarray(q, dtype=float), float(omega), hessian)
+        q, omega = np.asarray(q, dtype=float), float(omega)
+        if self.differentiation == "jets":
+            return self._potential_jets(q, omega, hessian)
+        if omega != 0.0 and np.array_equal(q, self.q_ref):
+            return self._potential_at_rest(omega, hessian)
+        return self._potential_closed(q, omega, hessian)
+
+    def _potential_at_rest(self, omega, hessian=True):
+        """_potential_closed at the reference: Π's derivatives there and T₀'s at Ω = 1, kept, combined as
+        Π − Ω²T₀(·; 1) (T₀ is Ω² times a function of the state: every term carries P = Ω̃ᵀΩ̃).  The first
+        Newton step from rest, and the load norm, then cost no evaluation of the energies."""
+        key = self._potential_key(self.q_ref, 1.0)
+        kept = getattr(self, "_rest_parts", None)
+        if kept is None or not self._same_key(kept[0], key):
+            kept = self._rest_parts = (key, self._potential_closed(self.q_ref, 0.0),
+                                       self._potential_closed(self.q_ref, 1.0, elastic=False))
+        (re, ke), (rc, kc) = kept[1], kept[2]
+        w2 = omega * omega
+        return re + w2 * rc, (ke + w2 * kc) if hessian else None
 
     def _potential_key(self, q, omega):
         """What the element potential depends on: the state and speed by value, the model's data by identity."""
