@@ -100,3 +100,40 @@ def test_the_rescaled_coriolis_matrix_is_the_assembled_one(case):
     diff.axpy(-1.0, fresh)
     assert diff.norm() <= 1e-14 * fresh.norm(), diff.norm() / fresh.norm()
     assert fresh.norm() > 0.0
+
+
+class _KSP:
+    def __init__(self, its, reason=2):
+        self.its, self.reason = its, reason
+
+    def getIterationNumber(self):
+        return self.its
+
+    def getConvergedReason(self):
+        return self.reason
+
+
+def test_the_lagged_lu_is_refreshed_only_when_its_krylov_iterations_cost_more_than_a_factorisation():
+    """solvers/equilibrium.py: a Newton solve on the lagged LU that failed, or took more than
+    REFRESH_ITERATIONS iterations whose time exceeds one factorisation's, refactors P; more iterations
+    that are cheaper than an LU (a large mesh: 13 × 0.55 s against 36 s at 317k DOFs) do not.  From
+    rest the monitor has timed the LU of K(0) and the iterations after it."""
+    from rotblade.solvers.equilibrium import REFRESH_ITERATIONS, EquilibriumSolver
+    sc = parse(paper_scene(rotation={"speed_fractions": [0.0, 1.0]}))
+    m = Solid3D(sc.blade, sc.material, sc.rotation, sc.effects, degree=2, resolution=(20, 2, 1),
+                comm=MPI.COMM_WORLD)
+    eq = EquilibriumSolver(m)
+    try:
+        eq.solve(OMEGA0)
+        assert eq.factor_seconds > 0.0 and eq.iteration_seconds > 0.0
+        assert eq.factor_seconds > eq.iteration_seconds        # an LU costs more than one iteration
+        n = REFRESH_ITERATIONS + 1
+        eq.factor_seconds, eq.iteration_seconds = 36.0, 0.55
+        assert not eq._stale(_KSP(n)) and not eq._stale(_KSP(REFRESH_ITERATIONS))
+        assert eq._stale(_KSP(66)) and eq._stale(_KSP(3, reason=-3))
+        eq.factor_seconds = 0.2
+        assert eq._stale(_KSP(n)) and not eq._stale(_KSP(REFRESH_ITERATIONS))
+        eq.factor_seconds = None                                # nothing timed yet: the count alone
+        assert eq._stale(_KSP(n)) and not eq._stale(_KSP(REFRESH_ITERATIONS))
+    finally:
+        eq.destroy()
