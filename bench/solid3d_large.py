@@ -9,6 +9,10 @@ The mpirun -n 1 / -n 2 speed-up is measured on one mid-size mesh per path.
 
     python bench/solid3d_large.py [--out docs/results] [--bound 600]
     python bench/solid3d_large.py --one NX NY NZ SOLVER     # one case, JSON on stdout (any mpirun -n)
+    python bench/solid3d_large.py --merge FILE ...           # --one outputs into the page's rows
+
+A `--merge`d row keeps the conditions it was measured in (FILE's second line, if any, is a JSON object
+{"conditions": ...}); it replaces the row of the same mesh, solver and ranks.
 
 Writes solid3d_large.json and solid3d_large.md.
 """
@@ -151,8 +155,23 @@ def page(doc):
                          f"{by[2]['maxrss_gb']:.2f} GB; frequencies equal to "
                          f"{max(abs(a / b - 1) for a, b in zip(by[2]['frequencies'], by[1]['frequencies'])):.0e}); "
                          "two cores shared with other jobs.")
+    million = [r for r in rows if r.get("ok") and r["ndofs"] >= 1_000_000]
+    for r in million:
+        s = r["seconds"]
+        met = r["wall"] <= 600 and r["maxrss_gb"] <= 16
+        lines.append(f"**{r['ndofs']:,} DOFs, measured** ({'×'.join(map(str, r['resolution']))}, {r['solver']}, "
+                     f"{r['ranks']} rank{'s' if r['ranks'] > 1 else ''}"
+                     + (f"; {r['conditions']}" if r.get("conditions") else "") + f"): wall {r['wall']:.0f} s "
+                     f"({r['wall'] / 60:.1f} min), CPU {r['cpu']:.0f} s, peak memory {r['maxrss_gb']:.1f} GB; "
+                     f"equilibrium {s['equilibrium']:.0f} s ({r['newton']} Newton it.), operators "
+                     f"{s['operators']:.0f} s, modes {s['eigen']:.0f} s; flap 1 {r['frequencies'][0]:.6f} rad/s, "
+                     f"largest backward error {r['backward_error']:.1e}.  Target ≤ 10 min and ≤ 16 GB: "
+                     f"**{'met' if met else 'not met'}**.")
+        lines.append("")
     lines.append("")
     for note in doc.get("notes", []):
+        if million and note.startswith("1 000 000 DOFs: not run"):
+            continue                    # the measurement above replaces the projection's verdict
         lines.append(note)
     lines += ["", "Written by `bench/solid3d_large.py`."]
     return "\n".join(lines)
@@ -166,6 +185,7 @@ def main(argv=None):
     ap.add_argument("--cases", nargs="*", default=None, help="NXxNYxNZ:SOLVER ... instead of CASES")
     ap.add_argument("--no-speedup", action="store_true")
     ap.add_argument("--page-only", action="store_true")
+    ap.add_argument("--merge", nargs="+", metavar="FILE", help="rows from --one outputs into the page")
     args = ap.parse_args(argv)
     if args.one:
         from mpi4py import MPI
@@ -174,6 +194,17 @@ def main(argv=None):
             print(json.dumps(out))
         return 0
     out = Path(args.out)
+    if args.merge:
+        doc = json.loads((out / "solid3d_large.json").read_text())
+        for f in args.merge:
+            lines = [json.loads(x) for x in Path(f).read_text().splitlines() if x.strip().startswith("{")]
+            row = dict(lines[0], **(lines[1] if len(lines) > 1 else {}))
+            key = lambda r: (tuple(r["resolution"]), r["solver"], r["ranks"])     # noqa: E731
+            doc["rows"] = [r for r in doc["rows"] if key(r) != key(row)] + [row]
+        doc["fits"] = fits(doc["rows"])
+        (out / "solid3d_large.json").write_text(json.dumps(doc, indent=1) + "\n")
+        (out / "solid3d_large.md").write_text(page(doc) + "\n")
+        return 0
     if args.page_only:
         doc = json.loads((out / "solid3d_large.json").read_text())
         (out / "solid3d_large.md").write_text(page(doc) + "\n")
