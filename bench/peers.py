@@ -130,6 +130,7 @@ class PyBModesItem:
         self.bmi, self.ndofs = deck["bmi"], deck["ndofs"]
         self.name = f"pyBModes {elements} el." + (", `RotatingBlade.run()` defaults" if api else "")
         self.kind, self.coriolis = "pybmodes", False
+        self.reference = ("pybmodes", False)
 
     def once(self):
         ans = self.worker.ask(cmd="solve", bmi=self.bmi, omega=OMEGA0, modes=NMODES, repeats=1, api=self.api)
@@ -137,15 +138,25 @@ class PyBModesItem:
         return {"total": ans["seconds"][0], "cpu": ans["cpu_seconds"][0]}
 
 
+#: the name of the GEBT row with pyBModes' physics: no Coriolis, the centrifugal tension of the undeformed
+#: blade (BModes' axial force), i.e. rotblade's `equilibrium = "linear_prestress"`
+PYBMODES_PHYSICS = "GEBT 2 × p3, Coriolis off, linear prestress (pyBModes' physics)"
+
+
 class GEBTItem:
-    def __init__(self, elements, degree, coriolis):
+    def __init__(self, elements, degree, coriolis, equilibrium="nonlinear"):
         from rotblade.examples import paper_model
         from rotblade.models.spec import Effects
         from rotblade.study import SpeedSolver
-        self.model = paper_model("gebt", effects=Effects(coriolis=coriolis), resolution=elements, degree=degree)
+        self.model = paper_model("gebt", effects=Effects(coriolis=coriolis, equilibrium=equilibrium),
+                                 resolution=elements, degree=degree)
         self.solver = SpeedSolver(self.model, NMODES)
         self.ndofs, self.coriolis, self.kind = self.model.ndofs, coriolis, "gebt"
+        self.reference = ("gebt" if equilibrium == "nonlinear" else "gebt " + equilibrium, coriolis)
         self.name = f"GEBT {elements} × p{degree}, Coriolis {'on' if coriolis else 'off'}"
+        if equilibrium != "nonlinear":
+            self.name = PYBMODES_PHYSICS if (elements, degree, coriolis) == (2, 3, False) else \
+                f"{self.name}, {equilibrium.replace('_', ' ')}"
         self.elements, self.degree = elements, degree
 
     def once(self):
@@ -206,12 +217,13 @@ def converged_references(worker, folder, blade):
     for omega in (0.0, OMEGA0):
         ans = worker.ask(cmd="solve", bmi=deck["bmi"], omega=omega, modes=NMODES, repeats=1)
         ref[("pybmodes", False, omega)] = pybmodes_families(ans["modes"])
-    for coriolis in (True, False):
-        m = paper_model("gebt", effects=Effects(coriolis=coriolis), resolution=GEBT_CONVERGED[0],
-                        degree=GEBT_CONVERGED[1])
+    for kind, coriolis, equilibrium in (("gebt", True, "nonlinear"), ("gebt", False, "nonlinear"),
+                                        ("gebt linear_prestress", False, "linear_prestress")):
+        m = paper_model("gebt", effects=Effects(coriolis=coriolis, equilibrium=equilibrium),
+                        resolution=GEBT_CONVERGED[0], degree=GEBT_CONVERGED[1])
         for omega, modes in zip((0.0, OMEGA0), modes_at(m, [0.0, OMEGA0], NMODES)):
             p = pick_families(modes)
-            ref[("gebt", coriolis, omega)] = np.array([p[k].frequency_rad_s for k in FAMILIES])
+            ref[(kind, coriolis, omega)] = np.array([p[k].frequency_rad_s for k in FAMILIES])
     return ref
 
 
@@ -228,8 +240,9 @@ def measure(repeats=21, warmup=2, log=print):
             items = [PyBModesItem(worker, d, blade, n) for n in PYBMODES_SWEEP]
             items.append(PyBModesItem(worker, d, blade, PYBMODES_MAIN, api=True))
             gebt = [GEBTItem(e, p, c) for e, p in GEBT_CASES for c in (True, False)]
+            gebt.append(GEBTItem(*GEBT_CASES[0], False, equilibrium="linear_prestress"))
             items += gebt
-            items += [DenseItem(g) for g in gebt if (g.elements, g.degree) == GEBT_CASES[0]]
+            items += [DenseItem(g) for g in gebt if (g.elements, g.degree) == GEBT_CASES[0] and g.reference[0] == "gebt"]
             main = next(i for i in items if i.kind == "pybmodes" and i.elements == PYBMODES_MAIN and not i.api)
             others = [i for i in items if i is not main]
             samples = {id(i): [] for i in items}
@@ -280,7 +293,7 @@ def measure(repeats=21, warmup=2, log=print):
         if i.kind == "pybmodes":
             row["elements"], row["api"] = i.elements, i.api
         if i.freqs is not None:
-            own = ref[(i.kind, i.coriolis, OMEGA0)]
+            own = ref[(*i.reference, OMEGA0)]
             err = i.freqs / own - 1.0
             row["frequencies"] = [float(f) for f in i.freqs]
             row["error_flap"] = float(np.max(np.abs(err[:2])))
@@ -377,7 +390,7 @@ def figure(doc, path):
               ("gebt", False): ("^--", "GEBT, Coriolis off")}
     for (kind, cor), (style, label) in styles.items():
         rs = [r for r in doc["rows"] if r["kind"] == kind and r["coriolis"] == cor and r.get("error_flap")
-              and not r.get("api")]
+              and not r.get("api") and r["what"] != PYBMODES_PHYSICS]
         rs.sort(key=lambda r: r["cpu_ms_median"])
         if not rs:
             continue
@@ -387,6 +400,9 @@ def figure(doc, path):
             ax.annotate(tag, (r["cpu_ms_median"], 100 * r["error_flap"]), fontsize=7,
                         xytext=(-34, -3) if (kind, cor) == ("gebt", False) else (4, 2), textcoords="offset points")
     for r in doc["rows"]:
+        if r["what"] == PYBMODES_PHYSICS and r.get("error_flap"):
+            ax.loglog([r["cpu_ms_median"]], [100 * r["error_flap"]], "*", ms=10,
+                      label="GEBT 2×p3, pyBModes' physics (linear prestress, no Coriolis)")
         if r["kind"] == "dense":
             ax.axvline(r["cpu_ms_median"], color="grey", lw=0.8, ls=":")
             ax.annotate("dense LAPACK\n" + ("eig 2N" if r["coriolis"] else "eigh N"), (r["cpu_ms_median"], 1e-3),

@@ -330,12 +330,16 @@ def page(P, R):
         f"{on['operators_cpu_ms']:.1f} + eigen {on['eigen_cpu_ms']:.1f} + labels {on['labels_cpu_ms']:.1f}; the "
         "equilibrium alone is ≈ " + f"{on['equilibrium_cpu_ms'] / rows[main]['cpu_ms_median']:.0f} × pyBModes' "
         "whole speed (profile below) |")
+    lp = rows.get(peers.PYBMODES_PHYSICS, off)      # an earlier run's page had no linear-prestress row
     lines.append(
-        f"| GEBT with Coriolis off (pyBModes' physics) ≤ 1/5 of pyBModes' time | CPU time ratio "
-        f"**{off['cpu_ratio_median']:.1f}** ({off['cpu_ratio_min']:.1f}–{off['cpu_ratio_max']:.1f}), wall "
-        f"{off['ratio_median']:.1f}; target 0.2 | {verdict(off['cpu_ratio_median'] <= 0.2)} | "
-        f"CPU ms: equilibrium {off['equilibrium_cpu_ms']:.1f} + operators {off['operators_cpu_ms']:.1f} + eigen "
-        f"{off['eigen_cpu_ms']:.1f} + labels {off['labels_cpu_ms']:.1f}; the dense eigh of K, M alone is "
+        f"| GEBT with pyBModes' physics (Coriolis off, the centrifugal tension of the undeformed blade: "
+        f"`equilibrium = \"linear_prestress\"`) ≤ 1/5 of pyBModes' time | CPU time ratio "
+        f"**{lp['cpu_ratio_median']:.2f}** ({lp['cpu_ratio_min']:.2f}–{lp['cpu_ratio_max']:.2f}), wall "
+        f"{lp['ratio_median']:.2f}; target 0.2; with the nonlinear equilibrium (Coriolis off) "
+        f"{off['cpu_ratio_median']:.1f} | {verdict(lp['cpu_ratio_median'] <= 0.2)} | "
+        f"CPU ms: equilibrium (one linear solve) {lp['equilibrium_cpu_ms']:.2f} + operators (K + K_σ) "
+        f"{lp['operators_cpu_ms']:.2f} + eigen {lp['eigen_cpu_ms']:.2f} + labels {lp['labels_cpu_ms']:.2f}; "
+        f"the dense eigh of K, M alone is "
         f"{rows[next(r['what'] for r in P['rows'] if r['kind'] == 'dense' and not r['coriolis'])]['cpu_ratio_median']:.2f}"
         " × pyBModes |")
     lines.append(

@@ -660,13 +660,31 @@ class GEBT(BeamModel):
         if self.differentiation == "jets":
             return self._initial_stress_jets(dq)
         zL = np.einsum("qvn,en->eqv", self.Bs, self._element_dofs(np.asarray(dq, dtype=float)))
-        _, J, curvature = self.strain_derivatives(np.zeros_like(zL))
+        J, curvature, G, H = self._initial_stress_basis(zL.shape[:-1])
         linear = np.einsum("...ia,...a->...i", J, zL)
-        W = self.initial_stress_energy_density([linear[..., i] for i in range(6)],
-                                               jet.variables(np.zeros(zL.shape[:-1] + (6,))))
-        h = np.swapaxes(J, -1, -2) @ (W.h @ J) + curvature(W.g)
+        g, hw = np.einsum("...ij,...j->...i", G, linear), np.einsum("...abj,...j->...ab", H, linear)
+        h = np.swapaxes(J, -1, -2) @ (hw @ J) + curvature(g)
         _, ke = self._pull_back(self.Bs, self.ws, np.zeros(h.shape[:-1]), h)
         return self._assemble_matrix(0.5 * (ke + np.swapaxes(ke, 1, 2)))
+
+    def _initial_stress_basis(self, shape):
+        """What K_σ needs that does not depend on the linear state, kept: J and the curvature term of the
+        strains at z = 0, and Π_σ's gradient G (..., 6, 6) and Hessian H (..., 6, 6, 6) in the 6 strains per
+        unit linear strain (Π_σ is linear in ε_L: F_L = C*ε_L, and the svk term's a, b, c are ε_L's), so that
+        Π_σ,ε = G ε_L and Π_σ,εε = H ε_L; by jets once, at the first linear prestress."""
+        key = (shape, self.sectional_law, self.C_s, self.rect_s)
+        kept = getattr(self, "_sigma_basis", None)
+        if kept is None or not (kept[0][0] == shape and kept[0][1] == key[1]
+                                and all(a is b for a, b in zip(kept[0][2:], key[2:]))):
+            _, J, curvature = self.strain_derivatives(np.zeros(shape + (9,)))
+            v = jet.variables(np.zeros(shape + (6,)))
+            grads, hessians = [], []
+            for j in range(6):
+                W = self.initial_stress_energy_density([np.full(shape, float(i == j)) for i in range(6)], v)
+                grads.append(np.broadcast_to(W.g, shape + (6,)))
+                hessians.append(np.broadcast_to(W.h, shape + (6, 6)))
+            kept = self._sigma_basis = (key, J, curvature, np.stack(grads, axis=-1), np.stack(hessians, axis=-1))
+        return kept[1:]
 
     def _initial_stress_jets(self, dq):
         """initial_stress_stiffness by jets in the 9 point variables (its oracle): the Hessian at q = 0 of
