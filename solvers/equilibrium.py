@@ -21,10 +21,9 @@ models' default) the Newton operator J(u) is applied matrix-free, by differences
 residual assembly per Krylov iteration, a few milliseconds), and preconditioned by the LU of
 the problem's tangent matrix P — the very matrix the eigen solver's K is assembled into
 (`problem.create_matrix()` returns it).  P is reassembled (and so refactored) inside Newton only
-when no factorisation of it exists yet, or the last linear solve failed, or it needed more than
-REFRESH_ITERATIONS Krylov iterations *and* those iterations cost more than a factorisation (both
-timed in this Newton, by a KSP monitor: on a large mesh an LU is worth ~100 Krylov iterations, on the
-demo's ~20); otherwise Newton runs on the LU of the previous speed's K at its converged state.  `factor_ksp(K)` hands the eigen solver's spectral transformation a
+when no factorisation of it exists yet or the last linear solve needed more than
+REFRESH_ITERATIONS Krylov iterations; otherwise Newton runs on the LU of the previous speed's K
+at its converged state.  `factor_ksp(K)` hands the eigen solver's spectral transformation a
 KSP on the same PC: when K — P reassembled at the converged state — is factored there, that one
 numeric factorisation serves the shift-and-invert of this speed and the Newton of the next.
 """
@@ -49,9 +48,8 @@ SNES_DEFAULTS = frozen({
     "pc_factor_mat_solver_type": "mumps",
 })
 
-#: a Newton linear solve on a lagged factorisation that needs more Krylov iterations than this (and more
-#: time in them than the factorisation took, where it was timed), or fails, has the next Jacobian
-#: evaluation reassemble and refactor the preconditioner P
+#: a Newton linear solve on a lagged factorisation that needs more Krylov iterations than this
+#: (or fails) has the next Jacobian evaluation reassemble and refactor the preconditioner P
 REFRESH_ITERATIONS = 12
 
 #: the Newton's inner (Krylov) tolerance during a continuation in Ω², whatever the options say otherwise
@@ -109,33 +107,6 @@ class EquilibriumSolver:
         self.refreshes = 0             # assemblies of P inside Newton (each one numeric factorisation)
         self._st_ksp = None
         self._exact = False            # refactor in every iteration (the continuation in Ω²)
-        # the costs the refresh weighs (measured by _time_krylov): one factorisation, one Krylov iteration
-        self.factor_seconds = self.iteration_seconds = None
-        self._assembled_at = self._ksp_start = None
-        if self.lagged:
-            self.snes.getKSP().setMonitor(self._time_krylov)
-
-    def _time_krylov(self, ksp, its, rnorm):
-        """KSP monitor: at iteration 0 the factorisation just set up (P assembled in _jacobian before it)
-        has taken the time since; each later iteration updates the mean time of one."""
-        now = time.perf_counter()
-        if its == 0:
-            self._ksp_start = now
-            if self._assembled_at is not None:
-                self.factor_seconds, self._assembled_at = now - self._assembled_at, None
-        elif self._ksp_start is not None:
-            self.iteration_seconds = (now - self._ksp_start) / its
-
-    def _stale(self, ksp):
-        """Whether the last Newton solve on the lagged P says to refactor it (see the module's note)."""
-        if ksp.getConvergedReason() < 0:
-            return True
-        its = ksp.getIterationNumber()
-        if its <= REFRESH_ITERATIONS:
-            return False
-        if self.factor_seconds is None or self.iteration_seconds is None:
-            return True
-        return its * self.iteration_seconds > self.factor_seconds
 
     def _jacobian(self, snes, x, J, P):
         if not self.lagged:
@@ -143,11 +114,11 @@ class EquilibriumSolver:
             return
         J.assemble()                   # the matrix-free operator takes x as its base point
         ksp = snes.getKSP()
-        if not self.factored or (self._solves > 0 and self._stale(ksp)) or self._exact:
+        stale = self._solves > 0 and (ksp.getConvergedReason() < 0 or ksp.getIterationNumber() > REFRESH_ITERATIONS)
+        if not self.factored or stale or self._exact:
             self.problem.J(x, P)
             self.factored = True
             self.refreshes += 1
-            self._assembled_at = time.perf_counter()
         self._solves += 1
 
     def mark_assembled(self):
