@@ -186,8 +186,8 @@ def solid_measure(repeats=3):
         m.form(name)                    # JIT compilation is not what is measured
     from petsc4py import PETSc
     PETSc.Log.begin()
-    lu_event = PETSc.Log.Event("MatLUFactorNum")
-    lu_count = lambda: lu_event.getPerfInfo()["count"]           # noqa: E731
+    lu_events = [PETSc.Log.Event(n) for n in ("MatLUFactorNum", "MatCholFctrNum")]   # LU or LDLᵀ (the default)
+    lu_count = lambda: sum(e.getPerfInfo()["count"] for e in lu_events)   # noqa: E731
     omega = peers.OMEGA0
 
     def eps():

@@ -28,12 +28,16 @@ class FiniteElementModel:
     linear_solver = "direct"
 
     #: the equilibrium SNES's defaults per linear solver (solvers.equilibrium; the command line wins).
-    #: direct: Newton's operator matrix-free, GMRES on the true residual, preconditioned by the MUMPS LU of
-    #: the tangent matrix P, which is the eigen solver's K (create_matrix) and is refactored only when
-    #: stale.  amg: the tangent assembled in every iteration, CG + GAMG (symmetric: the Hessian of Π − T).
+    #: direct: Newton's operator matrix-free, GMRES on the true residual, preconditioned by the MUMPS
+    #: factorisation of the tangent matrix P, which is the eigen solver's K (create_matrix) and is
+    #: refactored only when stale.  P is the Hessian of Π − T, symmetric: MUMPS's LDLᵀ ("cholesky": sym = 2,
+    #: indefinite pivots allowed, so an unstable state still factors), from one triangle, at 0.7× the time
+    #: of its LU at 317 295 DOFs (one speed from rest 170 → 123 s).  amg: the tangent assembled in every
+    #: iteration, CG + GAMG.
     EQUILIBRIUM_OPTIONS = {
         "direct": {
             "snes_mf_operator": True,
+            "pc_type": "cholesky",
             "ksp_type": "gmres",
             "ksp_pc_side": "right",
             "ksp_norm_type": "unpreconditioned",
@@ -53,11 +57,12 @@ class FiniteElementModel:
             "mg_levels_ksp_max_it": 4,
         },
     }
-    #: the eigen solver's defaults per linear solver (solvers.eigen, unprefixed -st_*); amg: the
-    #: shift-and-invert's solves by CG + GAMG to a tight tolerance, so the Krylov–Schur/TOAR basis is that
-    #: of the exact inverse to it
+    #: the eigen solver's defaults per linear solver (solvers.eigen, unprefixed -st_*); direct: the
+    #: shift-and-invert about 0 factors P(0) = K, symmetric, by LDLᵀ as the Newton does (the two share it);
+    #: amg: the shift-and-invert's solves by CG + GAMG to a tight tolerance, so the Krylov–Schur/TOAR
+    #: basis is that of the exact inverse to it
     EIGEN_OPTIONS = {
-        "direct": {},
+        "direct": {"st_pc_type": "cholesky"},
         "amg": {"st_ksp_type": "cg", "st_ksp_rtol": 1e-10, "st_ksp_atol": 0.0, "st_ksp_max_it": 20000,
                 "st_pc_type": "gamg", "st_mg_levels_ksp_type": "chebyshev", "st_mg_levels_pc_type": "sor",
                 "st_mg_levels_ksp_max_it": 4},

@@ -13,14 +13,16 @@ from rotblade.solvers.options import command_line_options
 from rotblade.study import SpeedSolver
 
 FRACTIONS = [0.0, 0.5, 1.0]
-EVENTS = ("MatLUFactorNum", "MatLUFactorSym")
+EVENTS = ("MatLUFactorNum", "MatLUFactorSym", "MatCholFctrNum", "MatCholFctrSym")   # LU or LDLᵀ (the default)
 
 
 def _sweep(options, fractions=FRACTIONS, coriolis=True, resolution=(20, 2, 1)):
     """Frequencies, LU counts and Newton iterations per speed of a sweep of the paper's solid (Q2)."""
     PETSc.Log.begin()
     events = [PETSc.Log.Event(n) for n in EVENTS]
-    count = lambda: np.array([e.getPerfInfo()["count"] for e in events])   # noqa: E731
+    def count():                 # numeric, symbolic factorisations: LU and LDLᵀ together
+        c = np.array([e.getPerfInfo()["count"] for e in events])
+        return np.array([c[0] + c[2], c[1] + c[3]])
     sc = parse(paper_scene(effects={"coriolis": coriolis}, rotation={"speed_fractions": fractions}))
     out = []
     with command_line_options(options):
@@ -100,3 +102,19 @@ def test_the_rescaled_coriolis_matrix_is_the_assembled_one(case):
     diff.axpy(-1.0, fresh)
     assert diff.norm() <= 1e-14 * fresh.norm(), diff.norm() / fresh.norm()
     assert fresh.norm() > 0.0
+
+
+@pytest.mark.parametrize("coriolis", [True, False], ids=["PEP", "EPS"])
+def test_the_symmetric_factorisation_gives_the_frequencies_of_the_lu(coriolis):
+    """The UFL models factor their symmetric tangent by MUMPS's LDLᵀ (models/fem.py, "cholesky") for the
+    Newton and the shift-and-invert alike; LU instead (-equilibrium_pc_type lu -st_pc_type lu) gives the
+    same frequencies to 1e-10 over a sweep from rest, with the same factorisation counts."""
+    PETSc.Log.begin()
+    chol = PETSc.Log.Event("MatCholFctrNum")
+    before = chol.getPerfInfo()["count"]
+    ldlt = _sweep([], coriolis=coriolis)
+    assert chol.getPerfInfo()["count"] - before == sum(lu[0] for _, lu, _, _ in ldlt) > 0
+    lu = _sweep(["-equilibrium_pc_type", "lu", "-st_pc_type", "lu"], coriolis=coriolis)
+    for (a, na, _, ea), (b, nb, _, eb) in zip(ldlt, lu):
+        np.testing.assert_allclose(a, b, rtol=1e-10, atol=0)
+        assert list(na) == list(nb) and ea < 1e-9 and eb < 1e-9
