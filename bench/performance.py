@@ -284,8 +284,12 @@ def large_row(L):
             f"(`bench/solid3d_large.py`, {L['case']}): {big['ndofs']:,} DOFs with {big['solver']} in "
             f"{big['wall'] / 60:.1f} min wall ({big['cpu'] / 60:.1f} min CPU), {big['maxrss_gb']:.1f} GB"
             + (f"; the AMG path's largest {amg['ndofs']:,} DOFs in {amg['wall'] / 60:.1f} min wall" if amg else "")
-            + f" | {verdict(ok)} | projected to 1M DOFs (power laws of the largest runs, not measured): {proj}; "
-            "[solid3d_large.md](solid3d_large.md), [docs/solvers.md](../solvers.md) |")
+            + f" | {verdict(ok)} | "
+            + (f"measured: equilibrium {big['seconds']['equilibrium']:.0f} s ({big['newton']} Newton it.), operators "
+               f"{big['seconds']['operators']:.0f} s, modes {big['seconds']['eigen']:.0f} s (MUMPS LDLᵀ, "
+               f"{'×'.join(map(str, big['resolution']))}); " if big["ndofs"] >= 1_000_000 else
+               f"projected to 1M DOFs (power laws of the largest runs, not measured): {proj}; ")
+            + "[solid3d_large.md](solid3d_large.md), [docs/solvers.md](../solvers.md) |")
 
 
 def verdict(ok):
@@ -435,8 +439,16 @@ def page(P, R):
               + (f"; {100 * jets:.0f} % of the speed's own time is still in models/beams/jet.py" if jets else "")
               + f".  What is left above pyBModes' whole speed is the equilibrium and operators, "
               f"{rest_ms:.2f} ms: the closed-form energy's numpy calls on 8 quadrature points (a few hundred small "
-              "array operations per residual, 4 residuals per Newton solve from rest), i.e. interpreter overhead "
-              "rather than arithmetic; fusing them (or compiling the point kernels) is the remaining step."
+              f"array operations per energy evaluation, {on['newton_iterations']} per Newton solve from rest: the one "
+              "at rest is kept, gebt._potential_at_rest), i.e. interpreter overhead rather than arithmetic; fusing "
+              "them (or compiling the point kernels) is the remaining step."
+              + (f"  With pyBModes' physics (linear prestress, no Coriolis) GEBT costs {lp['cpu_ratio_median']:.2f} × "
+                 f"pyBModes: its linear solve, K + K_σ, eigen solve and labels take {lp['equilibrium_cpu_ms']:.2f}, "
+                 f"{lp['operators_cpu_ms']:.2f}, {lp['eigen_cpu_ms']:.2f} and {lp['labels_cpu_ms']:.2f} CPU ms, "
+                 f"against the target's {0.2 * rows[main]['cpu_ms_median']:.2f} ms for the whole speed: the eigen "
+                 "solve alone (with its backward errors) is "
+                 f"{lp['eigen_cpu_ms'] / (0.2 * rows[main]['cpu_ms_median']):.1f} × that budget, and the pipeline "
+                 "also measures the strain, which pyBModes does not." if lp is not off else "")
               + (f"  Targets in seconds are judged on the process's CPU time: on this shared machine the wall time "
                  f"was {' and '.join(f'{x:.1f}' for x in slow)} × larger ({' and '.join(slow_what)})." if slow else "")]
     # details
