@@ -266,9 +266,8 @@ class FiniteElementModel:
         velocity u̇ + Ω × x); where its form has no coefficient of the state (the solid; the plate, whose
         x is linear in its dofs; not a tip body that turns with the tip) it is also independent of u,
         so after its first assembly each speed only rescales it: G(ω) = (ω/ω₁) G(ω₁)."""
-        name, omega = "gyroscopic", self.omega
-        kept = getattr(self, "_gyroscopic_speed", None)
-        if kept and name in self._mats and self._state_free(name):
+        name, omega, kept = "gyroscopic", self.omega, self._gyroscopic_speed
+        if kept is not None and self._state_free(name):      # kept: G assembled at ω = kept ≠ 0
             if omega != kept:
                 self._mats[name].scale(omega / kept)
                 self._gyroscopic_speed = omega
@@ -278,11 +277,7 @@ class FiniteElementModel:
 
     def _state_free(self, name):
         """Whether form `name` does not depend on the state u (UFL: u is none of its coefficients)."""
-        if not hasattr(self, "_free_of_state"):
-            self._free_of_state = {}
-        if name not in self._free_of_state:
-            self._free_of_state[name] = self.u not in self._ufl[name].coefficients()
-        return self._free_of_state[name]
+        return self.u not in self._ufl[name].coefficients()
 
     def stiffness_quadratic(self, vec):
         """vᵀKv as ∫ (second variation of the potential)(v, v) dV: an integral of the local energy

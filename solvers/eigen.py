@@ -435,7 +435,7 @@ def rayleigh_refine(modeset, K, G, M, stiffness_quadratic=None):
     for i, mode in enumerate(modes):
         al, be = mode.eigenvalue.real, mode.eigenvalue.imag
         c2, s2 = al * al - be * be, 2 * al * be
-        a, b = slice(2 * i, 2 * i + 1), slice(2 * i + 1, 2 * i + 2)
+        a, b = 2 * i, 2 * i + 1
         re = KX[:, a] + c2 * MX[:, a] - s2 * MX[:, b]
         im = KX[:, b] + c2 * MX[:, b] + s2 * MX[:, a]
         if G is not None:

@@ -672,10 +672,9 @@ class GEBT(BeamModel):
         strains at z = 0, and Π_σ's gradient G (..., 6, 6) and Hessian H (..., 6, 6, 6) in the 6 strains per
         unit linear strain (Π_σ is linear in ε_L: F_L = C*ε_L, and the svk term's a, b, c are ε_L's), so that
         Π_σ,ε = G ε_L and Π_σ,εε = H ε_L; by jets once, at the first linear prestress."""
-        key = (shape, self.sectional_law, self.C_s, self.rect_s)
+        key = (self.sectional_law, self.C_s, self.rect_s)     # the points' shape is the model's own
         kept = getattr(self, "_sigma_basis", None)
-        if kept is None or not (kept[0][0] == shape and kept[0][1] == key[1]
-                                and all(a is b for a, b in zip(kept[0][2:], key[2:]))):
+        if kept is None or not self._same_key(kept[0], key):
             _, J, curvature = self.strain_derivatives(np.zeros(shape + (9,)))
             v = jet.variables(np.zeros(shape + (6,)))
             grads, hessians = [], []
@@ -915,10 +914,11 @@ class GEBT(BeamModel):
         # R, H and derivatives at the strain and the section inertia points in one call (split on axis 1)
         k = wm_derivatives(zs[..., 3:6] if zm is None else np.concatenate([zs[..., 3:6], zm[..., 3:6]], axis=1),
                            order)
-        g, h = self._strain_energy_closed(zs, hessian, {n: a[:, :Qs] for n, a in k.items()})
-        re, ke = self._pull_back(self.Bs, self.ws, g, h)
-        if not elastic:
-            re, ke = np.zeros_like(re), None if ke is None else np.zeros_like(ke)
+        if elastic:
+            g, h = self._strain_energy_closed(zs, hessian, {n: a[:, :Qs] for n, a in k.items()})
+            re, ke = self._pull_back(self.Bs, self.ws, g, h)
+        else:
+            re, ke = np.zeros(xe.shape), np.zeros(xe.shape + xe.shape[-1:]) if hessian else None
         if omega != 0.0:
             for pts in self.inertia_sets:
                 own = pts is self.inertia and np.array_equal(pts.elements, np.arange(self.resolution))
