@@ -11,6 +11,16 @@ from rotblade.examples import write_toml
 ROOT = Path(__file__).resolve().parent.parent
 
 
+def dense_array(A):
+    """A PETSc matrix as a numpy array of its own.  getDenseArray() is a view without a reference to its Mat,
+    so the dense copy of `convert` is kept alive until the values are copied out (a view of a freed
+    temporary read recycled memory: one entry of 893 025 was once 0 on Debian 13)."""
+    D = A.convert("dense")
+    out = D.getDenseArray().copy()
+    D.destroy()
+    return out
+
+
 def run_cli(args, mpi=None, timeout=900):
     """examples.run_cli, skipping the test where mpirun is missing."""
     if mpi and shutil.which("mpirun") is None:

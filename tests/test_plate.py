@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from conftest import assert_mpi_equals_serial
+from conftest import assert_mpi_equals_serial, dense_array
 from rotblade.examples import flap_lag, paper_scene, run_study
 
 SPEEDS = [0.0, 0.5, 1.0]
@@ -204,7 +204,6 @@ def test_ancf_plate_element_is_the_ufl_plate_on_its_fields():
     y, 4 in z), so the two agree to rounding.  A generic axis and axis point; ν = 0.3 (all SVK terms).
     """
     from mpi4py import MPI
-    from petsc4py import PETSc
     from rotblade import compat
     from rotblade.models.beams import ANCFPlate
     from rotblade.models.beams.ancf import plate_shape_functions
@@ -239,7 +238,7 @@ def test_ancf_plate_element_is_the_ufl_plate_on_its_fields():
     def dense(name):
         A = compat.create_matrix(plate.form(name))
         compat.assemble_matrix(A, plate.form(name), [], 0.0)
-        return T.T @ A.convert(PETSc.Mat.Type.DENSE).getDenseArray() @ T
+        return T.T @ dense_array(A) @ T
 
     def rel(x, y):
         return np.linalg.norm(x - y) / np.linalg.norm(y)

@@ -250,8 +250,9 @@ def test_the_solids_initial_stress_stiffness_is_the_linear_stress_on_grad_du_t_g
     S = lmbda * ufl.tr(eps) * ufl.Identity(3) + 2 * mu * eps
     dx = ufl.dx(domain=model.mesh, metadata={"quadrature_degree": model.quadrature_degree})
     textbook = ufl.inner(S, ufl.grad(du).T * ufl.grad(w)) * dx
-    dense = lambda a: compat.assemble_matrix(compat.create_matrix(compat.form(a)), compat.form(a), [], 0.0) \
-        .convert("dense").getDenseArray()
+    from conftest import dense_array
+    dense = lambda a: dense_array(compat.assemble_matrix(compat.create_matrix(compat.form(a)), compat.form(a),  # noqa: E731
+                                                         [], 0.0))
     K_sigma = dense(model._ufl["prestressed_tangent"]) - dense(model._ufl["linear_tangent"])
     ref = dense(textbook)
     assert np.abs(ref).max() > 0

@@ -176,8 +176,8 @@ def test_pep_lists_a_divergent_pair_once_as_the_dense_path_does():
     equilibrate(model, omega)
     K, G, M = model.operators(omega)
     pep = solve_modes(K, M, G, nmodes=6).modes
-    dense = lambda A: A.convert("dense").getDenseArray().copy()
-    ref = solve_modes(dense(K), dense(M), dense(G), nmodes=6, method="dense").modes
+    from conftest import dense_array
+    ref = solve_modes(dense_array(K), dense_array(M), dense_array(G), nmodes=6, method="dense").modes
     assert [m.stability for m in pep] == [m.stability for m in ref] == ["divergent"] + ["stable"] * 5
     np.testing.assert_allclose([m.eigenvalue.real for m in pep[:1]], [ref[0].eigenvalue.real], rtol=1e-8)
     np.testing.assert_allclose([m.frequency_rad_s for m in pep[1:]], [m.frequency_rad_s for m in ref[1:]],
