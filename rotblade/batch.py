@@ -24,6 +24,7 @@ The entry of a scene with unstable modes lists them (`unstable`, one line per sp
 Exit status: 0 all ok, 1 some scene or speed failed or some scene has unstable modes, 2 some
 scene file is invalid (the others still run).  Scenes taken by another worker do not count.
 """
+import contextlib
 import errno
 import fcntl
 import hashlib
@@ -128,7 +129,7 @@ def _claim(folder, key, manifest):
     if owner is None:
         if any(e.get("out") == folder.name and k != key for k, e in manifest.items()):
             return False
-        fd, tmp = tempfile.mkstemp(dir=folder, prefix=OWNER + ".", suffix=".tmp")
+        fd, tmp = tempfile.mkstemp(dir=folder, prefix=f"{OWNER}.{os.getpid()}.", suffix=".tmp")
         with os.fdopen(fd, "w") as f:
             f.write(key + "\n")
         try:
@@ -142,13 +143,32 @@ def _claim(folder, key, manifest):
             except FileExistsError:
                 pass
         finally:
-            os.unlink(tmp)
+            with contextlib.suppress(FileNotFoundError):   # another worker's cleanup may have taken it
+                os.unlink(tmp)
         for _ in range(50):                     # a claim created but not yet written (no hard links)
             owner = _owner(folder)
             if owner:
                 break
             time.sleep(0.02)
+    if owner == key:
+        _remove_dead_claims(folder)
     return owner == key
+
+
+def _remove_dead_claims(folder):
+    """Remove the claim temporaries (.scene.<pid>.*.tmp) of workers that no longer run: a worker killed
+    between writing its claim and removing the temporary leaves it behind."""
+    for tmp in folder.glob(f"{OWNER}.*.tmp"):
+        pid = tmp.name[len(OWNER) + 1:].split(".", 1)[0]
+        if not pid.isdigit() or int(pid) == os.getpid():
+            continue
+        try:
+            os.kill(int(pid), 0)
+        except ProcessLookupError:
+            with contextlib.suppress(FileNotFoundError):
+                tmp.unlink()
+        except PermissionError:             # alive, another user's
+            pass
 
 
 def _folder_for(out, key, preferred, manifest):

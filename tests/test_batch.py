@@ -239,3 +239,21 @@ def test_an_older_manifest_keyed_by_the_given_path_is_read_by_resolved_path(tmp_
     (tmp_path / "out" / "manifest.json").write_text(json.dumps(
         {"scenes": [{"scene": "s.toml", "out": "s", "hash": "h", "status": "ok"}]}))
     assert list(load_manifest(tmp_path / "out")) == [str(tmp_path.resolve() / "s.toml")]
+
+
+def test_a_claim_left_by_a_killed_worker_is_removed_and_a_live_ones_kept(tmp_path):
+    """rotblade.batch._claim: a worker killed between writing its folder claim and removing the temporary
+    leaves .scene.<pid>.*.tmp; the next claim of the folder removes it when that pid no longer runs,
+    and keeps one whose worker is alive."""
+    import os
+    from rotblade.batch import _claim
+    folder = tmp_path / "s"
+    folder.mkdir()
+    dead = subprocess.Popen(["true"])
+    dead.wait()
+    stale = folder / f".scene.{dead.pid}.abc123.tmp"
+    live = folder / f".scene.{os.getppid()}.def456.tmp"
+    stale.write_text("x\n"), live.write_text("y\n")
+    assert _claim(folder, "scene-key", {})
+    assert not stale.exists() and live.exists()
+    assert (folder / ".scene").read_text().strip() == "scene-key"
