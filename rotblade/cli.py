@@ -214,6 +214,8 @@ def _main(argv=None):
         from rotblade.batch import batch
         from rotblade.solvers.options import command_line_options
         out = Path(args.out)
+        if not _petsc_types_ok(petsc_args):
+            return 2
         if not _writable([out], MPI.COMM_WORLD):
             return EXIT_NOT_WRITABLE
         _interrupted["hint"] = (f"interrupted; {out / 'manifest.json'} keeps what is done: run the same "
@@ -238,6 +240,17 @@ def _writable(folders, comm=None):
     return True
 
 
+def _petsc_types_ok(petsc_args):
+    """False (after one line per option) if a PETSc/SLEPc option of the command line names a solver
+    type that does not exist (-st_pc_type nonsense): bad input, refused before anything is computed."""
+    from rotblade.solvers.options import command_line_options, invalid_types
+    with command_line_options(petsc_args) as given:
+        bad = invalid_types(given)
+    for name, value, what, allowed in bad if _rank0() else ():
+        _error(f"PETSc option -{name} {value}: not a {what}; one of {', '.join(allowed)}")
+    return not bad
+
+
 def warn_unused(names):
     """One warning line per PETSc/SLEPc option of the command line that no solver read."""
     from petsc4py import PETSc
@@ -259,6 +272,8 @@ def tables(args, petsc_args):
     from rotblade import report, tables as study
     from rotblade.solvers.options import command_line_options
     out = Path(args.out)
+    if not _petsc_types_ok(petsc_args):
+        return 2
     if not _writable([out]):
         return EXIT_NOT_WRITABLE
     t0 = time.perf_counter()
@@ -306,6 +321,8 @@ def run(args, petsc_args):
     from mpi4py import MPI
     out = Path(args.out or scene.output_directory)
     modes_out = args.modes_out and Path(args.modes_out)
+    if not _petsc_types_ok(petsc_args):
+        return 2
     if not _writable([out, modes_out], MPI.COMM_WORLD):
         return EXIT_NOT_WRITABLE
     results = out / "results.json"

@@ -67,6 +67,33 @@ def command_line_options(args):
             opts.delValue("-" + k)
 
 
+def _type_classes():
+    """Option-name endings whose value names a PETSc/SLEPc type, and that type's class."""
+    from slepc4py import SLEPc
+    return (("pc_factor_mat_solver_type", "MatSolverType", PETSc.Mat.SolverType),
+            ("ksp_type", "KSP type", PETSc.KSP.Type), ("pc_type", "PC type", PETSc.PC.Type),
+            ("snes_type", "SNES type", PETSc.SNES.Type), ("st_type", "SLEPc ST type", SLEPc.ST.Type),
+            ("eps_type", "SLEPc EPS type", SLEPc.EPS.Type), ("pep_type", "SLEPc PEP type", SLEPc.PEP.Type))
+
+
+def invalid_types(names):
+    """(option, value, what it must be, the allowed values) for each of the option names (as
+    PETSc.Options().getAll() keys, no dash) that selects a solver, preconditioner, spectral
+    transformation or factorisation package by a name PETSc/SLEPc does not know — checked before
+    anything is computed, whether or not the scene configures that solver (PETSc itself would only
+    fail once the solver is set up, at every speed)."""
+    given = PETSc.Options().getAll()
+    out = []
+    for name in names:
+        for ending, what, kind in _type_classes():
+            if name == ending or name.endswith("_" + ending):
+                allowed = sorted({v for k, v in vars(kind).items() if not k.startswith("_") and isinstance(v, str)})
+                if given.get(name) not in allowed:
+                    out.append((name, given.get(name), what, allowed))
+                break
+    return out
+
+
 #: prefixes of the options rotblade's solvers read (the fallback where PETSc cannot be asked)
 SOLVER_PREFIXES = ("equilibrium_", "eps_", "pep_", "st_", "mat_", "ksp_", "pc_")
 

@@ -138,3 +138,22 @@ def test_command_line_options_override_defaults(tmp_path):
     assert fa == pytest.approx(fb, rel=1e-8)
     doc = json.load(open(tmp_path / "b" / "results.json"))
     assert doc["petsc_options"]["pep_type"] == "linear"
+
+
+def test_solver_type_names_are_checked_against_petsc_and_slepc():
+    """Every option that names a solver type by an ending rotblade checks, valid and misspelt: only the
+    misspelt are returned, with what the value must be; other options (-pc_gamg_type, -pep_nev) are not
+    judged here."""
+    from rotblade.solvers.options import command_line_options, invalid_types
+    good = ["-pep_type", "toar", "-eps_type", "krylovschur", "-st_type", "sinvert", "-st_ksp_type", "preonly",
+            "-st_pc_type", "cholesky", "-st_pc_factor_mat_solver_type", "mumps", "-equilibrium_snes_type",
+            "newtonls", "-equilibrium_ksp_type", "gmres", "-equilibrium_pc_type", "gamg",
+            "-equilibrium_pc_gamg_type", "whatever", "-pep_nev", "3"]
+    bad = ["-pep_type", "tor", "-st_pc_factor_mat_solver_type", "mumsp", "-equilibrium_snes_type", "newton",
+           "-ksp_type", "GMRES"]
+    with command_line_options(good) as given:
+        assert invalid_types(given) == []
+    with command_line_options(bad) as given:
+        found = {name: (value, what) for name, value, what, allowed in invalid_types(given)}
+    assert found == {"pep_type": ("tor", "SLEPc PEP type"), "st_pc_factor_mat_solver_type": ("mumsp", "MatSolverType"),
+                     "equilibrium_snes_type": ("newton", "SNES type"), "ksp_type": ("GMRES", "KSP type")}
