@@ -172,8 +172,9 @@ def solid_pair(timeout):
 def solid_measure(repeats=3):
     """The solid Q2 80×4×1 (the demo's): one speed at ω0 from rest, its parts, and one EPS GHEP
     shift-invert solve for 6 modes on its K and M, in turn, `repeats` times; then the scene's sweep of
-    11 speeds (the demo's path, rotblade.study.Study) with the CPU time of each speed, and the EPS
-    solve again.  CPU times (time.process_time; one thread), medians."""
+    11 speeds (the demo's path, rotblade.study.Study) with the CPU time of each speed, each paired with
+    the EPS solve on its own K.  The EPS solve factors K as the model's own eigen solves do (its
+    eigen_options: MUMPS LDLᵀ by default).  CPU times (time.process_time; one thread), medians."""
     from mpi4py import MPI
     from rotblade.examples import paper_scene
     from rotblade.models.solid3d import Solid3D
@@ -193,7 +194,7 @@ def solid_measure(repeats=3):
     def eps():
         K, _, M = m.operators(omega)
         c0 = time.process_time()
-        solve_modes(K, M, None, nmodes=6, refine=False)
+        solve_modes(K, M, None, nmodes=6, refine=False, options=m.eigen_options)
         return time.process_time() - c0
 
     speed, parts, ref, lus, newton = [], [], [], [], []
@@ -209,28 +210,41 @@ def solid_measure(repeats=3):
         speed.append(cpu)
         parts.append({k: v / wall * cpu for k, v in res.seconds.items()})
         ref.append(eps())
-    # the default sweep (the demo scene's solid alone), CPU time per speed from the study's callback
+    # the default sweep (the demo scene's solid alone), CPU time per speed from the study's callback, each
+    # speed > 0 paired with an independent EPS solve on its own K (a copy) and M, timed right after it
+    # (the VM's speed drifts by up to 1.5× within a run: a pair shares the moment, so the ratio is per speed)
     raw = dict(load(ROOT / "scenes" / "maqueda2007.toml").source)
     raw["model"] = [x for x in raw["model"] if x["type"] == "solid3d"]
-    marks, lu_marks = [time.process_time()], [lu_count()]
+    marks, lu_marks, paired = [time.process_time()], [lu_count()], {}
+    M = m.operators(omega)[2]          # constant: the same mass matrix as the study's model (same mesh)
+
+    def reference(model, name, index, omega, modes):
+        if omega > 0:
+            K = model.create_matrix().copy()    # the speed's converged K (its own Mat untouched: its LU is shared)
+            c0 = time.process_time()
+            solve_modes(K, M, None, nmodes=6, refine=False, options=m.eigen_options)
+            paired[index] = time.process_time() - c0
+            K.destroy()
 
     def done(st):
         marks.append(time.process_time())
         lu_marks.append(lu_count())
-    study = Study(parse(raw), MPI.COMM_WORLD, on_speed_done=done)
+    study = Study(parse(raw), MPI.COMM_WORLD, on_speed_done=done, mode_writer=reference)
     study.run()
     per_speed = np.diff(marks)[:len(study.runs[0].speeds)]     # the last callback closes the model
+    per_speed = per_speed - np.array([paired.get(i, 0.0) for i in range(len(per_speed))])
     sweep_lus = [int(x) for x in np.diff(lu_marks)[:len(study.runs[0].speeds)]]
+    sweep_lus = [n - (1 if i in paired else 0) for i, n in enumerate(sweep_lus)]   # less the reference's own
     sweep_newton = [s.equilibrium["iterations"] if s.equilibrium else 0 for s in study.runs[0].speeds]
-    omegas = [s.omega for s in study.runs[0].speeds]
-    moving = [c for c, w in zip(per_speed, omegas) if w > 0]
-    ref_after = [eps() for _ in range(repeats)]
+    pairs = np.array([(per_speed[i], paired[i]) for i in sorted(paired)])
     med = lambda xs: float(np.median(xs))                       # noqa: E731
+    ratios = pairs[:, 0] / pairs[:, 1]
     return {"ndofs": m.ndofs, "speed": med(speed), "eps_reference": med(ref),
             "ratio": med(np.array(speed) / np.array(ref)),
             **{k: med([p[k] for p in parts]) for k in ("equilibrium", "operators", "eigen", "labels")},
-            "sweep_per_speed": med(moving), "sweep_first_speed": float(per_speed[0]),
-            "eps_reference_after": med(ref_after), "sweep_ratio": med(moving) / med(ref + ref_after),
+            "sweep_per_speed": med(pairs[:, 0]), "sweep_first_speed": float(per_speed[0]),
+            "sweep_eps_reference": med(pairs[:, 1]), "sweep_ratio": med(ratios),
+            "sweep_ratio_range": [float(ratios.min()), float(ratios.max())],
             "lu_from_rest": lus, "newton_from_rest": newton, "sweep_lu": sweep_lus, "sweep_newton": sweep_newton,
             "petsc_options": os.environ.get("PETSC_OPTIONS", "")}
 
@@ -383,7 +397,8 @@ def page(P, R):
                   f"{int(np.median(U['lu_from_rest']))} LU, {int(np.median(U['newton_from_rest']))} Newton it.)"
                   if U else "")
         lines.append(
-            f"| solid Q2 80×4×1, one speed from rest / one EPS GHEP shift-invert solve (6 modes) ≤ 2.0 | CPU "
+            f"| solid Q2 80×4×1, one speed from rest / one EPS GHEP shift-invert solve (6 modes; MUMPS LDLᵀ, the "
+            f"factorisation of the model's own solves) ≤ 2.0 | CPU "
             f"{S['speed']:.2f} s vs {S['eps_reference']:.2f} s: **{S['ratio']:.2f}**{before} | {verdict(S['ratio'] <= 2.0)} | "
             f"CPU s: equilibrium {S['equilibrium']:.2f} + operators {S['operators']:.2f} + modes {S['eigen']:.2f} + "
             f"labels {S['labels']:.2f}: the equilibrium from rest is {S['equilibrium'] / S['eps_reference']:.2f} EPS "
@@ -396,11 +411,13 @@ def page(P, R):
         lines.append(
             f"| solid, per speed inside the default sweep / an independent EPS solve on the same mesh ≤ 1.3 | CPU "
             f"{S['sweep_per_speed']:.2f} s (median of the 10 speeds > 0 of the demo scene's sweep of the solid) vs "
-            f"{np.median([S['eps_reference'], S['eps_reference_after']]):.2f} s: **{S['sweep_ratio']:.2f}**{before} | "
+            f"{S['sweep_eps_reference']:.2f} s: **{S['sweep_ratio']:.2f}** (median of the speeds' ratios, "
+            f"{S['sweep_ratio_range'][0]:.2f}–{S['sweep_ratio_range'][1]:.2f}){before} | "
             f"{verdict(S['sweep_ratio'] <= 1.3)} | a speed of the sweep starts from the predicted equilibrium and "
             "iterates on the LU of the previous speed's K (the one the ST factored there), so its one LU is that of "
             f"its own K for the ST{sweep_lu}; the first speed (Ω = 0, no equilibrium) "
-            f"{S['sweep_first_speed']:.2f} s; same process, EPS solves before and after the sweep |")
+            f"{S['sweep_first_speed']:.2f} s; each speed paired with an independent EPS solve on a copy of its "
+            "own K, timed right after it in the same process |")
     # 5. demo
     if "demo" in R:
         D = R["demo"]
