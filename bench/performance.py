@@ -239,12 +239,16 @@ def solid_measure(repeats=3):
     pairs = np.array([(per_speed[i], paired[i]) for i in sorted(paired)])
     med = lambda xs: float(np.median(xs))                       # noqa: E731
     ratios = pairs[:, 0] / pairs[:, 1]
+    # the parts of each paired speed, its own (wall) timings as shares of its CPU time
+    shares = [{k: v / sp.seconds["total"] * per_speed[i] for k, v in sp.seconds.items() if k != "total"}
+              for i, sp in enumerate(study.runs[0].speeds) if i in paired]
     return {"ndofs": m.ndofs, "speed": med(speed), "eps_reference": med(ref),
             "ratio": med(np.array(speed) / np.array(ref)),
             **{k: med([p[k] for p in parts]) for k in ("equilibrium", "operators", "eigen", "labels")},
             "sweep_per_speed": med(pairs[:, 0]), "sweep_first_speed": float(per_speed[0]),
             "sweep_eps_reference": med(pairs[:, 1]), "sweep_ratio": med(ratios),
             "sweep_ratio_range": [float(ratios.min()), float(ratios.max())],
+            "sweep_parts": {k: med([p[k] for p in shares]) for k in shares[0]},
             "lu_from_rest": lus, "newton_from_rest": newton, "sweep_lu": sweep_lus, "sweep_newton": sweep_newton,
             "petsc_options": os.environ.get("PETSC_OPTIONS", "")}
 
@@ -413,7 +417,10 @@ def page(P, R):
             f"{S['sweep_per_speed']:.2f} s (median of the 10 speeds > 0 of the demo scene's sweep of the solid) vs "
             f"{S['sweep_eps_reference']:.2f} s: **{S['sweep_ratio']:.2f}** (median of the speeds' ratios, "
             f"{S['sweep_ratio_range'][0]:.2f}–{S['sweep_ratio_range'][1]:.2f}){before} | "
-            f"{verdict(S['sweep_ratio'] <= 1.3)} | a speed of the sweep starts from the predicted equilibrium and "
+            f"{verdict(S['sweep_ratio'] <= 1.3)} | "
+            + (("CPU s per speed: " + " + ".join(f"{k} {v:.3f}" for k, v in S["sweep_parts"].items()) + "; ")
+               if "sweep_parts" in S else "")
+            + "a speed of the sweep starts from the predicted equilibrium and "
             "iterates on the LU of the previous speed's K (the one the ST factored there), so its one LU is that of "
             f"its own K for the ST{sweep_lu}; the first speed (Ω = 0, no equilibrium) "
             f"{S['sweep_first_speed']:.2f} s; each speed paired with an independent EPS solve on a copy of its "
