@@ -54,6 +54,7 @@ FAMILIES = ("flap1", "flap2", "lag1")
 OMEGA0 = 27.02
 NMODES = 6                       # the scene's default [output] modes, for both codes
 PYBMODES_MAIN = 10               # the issue's pyBModes case: the reference of every ratio
+WARM_CALLS = 20                  # speeds in a row per block of the warm (sweep-like) comparison
 PYBMODES_SWEEP = (5, 10, 20, 40)
 PYBMODES_CONVERGED = 320
 GEBT_CASES = ((2, 3), (3, 3), (2, 4), (4, 3))      # (elements, degree); (4, 3) is the paper's 72 DOFs
@@ -137,6 +138,11 @@ class PyBModesItem:
         self.freqs = pybmodes_families(ans["modes"])
         return {"total": ans["seconds"][0], "cpu": ans["cpu_seconds"][0]}
 
+    def warm(self, calls):
+        """CPU seconds of `calls` consecutive speeds, each timed (pyBModes' worker loops)."""
+        ans = self.worker.ask(cmd="solve", bmi=self.bmi, omega=OMEGA0, modes=NMODES, repeats=calls, api=self.api)
+        return ans["cpu_seconds"]
+
 
 #: the name of the GEBT row with pyBModes' physics: no Coriolis, the centrifugal tension of the undeformed
 #: blade (BModes' axial force), i.e. rotblade's `equilibrium = "linear_prestress"`
@@ -171,6 +177,9 @@ class GEBTItem:
         s["total"], s["cpu"] = total, cpu
         s["newton_iterations"] = (res.equilibrium or {}).get("iterations")
         return s
+
+    def warm(self, calls):
+        return [self.once()["cpu"] for _ in range(calls)]
 
     def operators(self):
         """K, G, M at the equilibrium at ω0 (the model is left there)."""
@@ -264,6 +273,7 @@ def measure(repeats=21, warmup=2, log=print):
                 if r == warmup or (r + 1) % 5 == 0:
                     log(f"round {r + 1}/{warmup + repeats}: pyBModes {PYBMODES_MAIN} el. "
                         f"{1e3 * np.median([x['total'] for x in ref_s]):.2f} ms", flush=True)
+            warm = warm_blocks(main, [i for i in others if hasattr(i, "warm")])
     finally:
         worker.close()
     load1 = os.getloadavg()[0]
@@ -292,6 +302,8 @@ def measure(repeats=21, warmup=2, log=print):
             row["elements"], row["degree"] = i.elements, i.degree
         if i.kind == "pybmodes":
             row["elements"], row["api"] = i.elements, i.api
+        if id(i) in warm:
+            row.update(warm[id(i)])
         if i.freqs is not None:
             own = ref[(*i.reference, OMEGA0)]
             err = i.freqs / own - 1.0
@@ -305,6 +317,30 @@ def measure(repeats=21, warmup=2, log=print):
             "pybmodes_version": worker.version, "pybmodes_numpy": worker.numpy,
             "repeats": repeats, "warmup": warmup, "conditions": conditions(load0, load1),
             "loaded": max(load0, load1) >= 0.5, "load": [load0, load1], "main": main.name}
+
+
+def warm_blocks(main, items, rounds=5, calls=WARM_CALLS):
+    """Each item (and the reference `main`) as a sweep makes it, speed after speed in one loop: blocks of
+    `calls` consecutive speeds, each timed, alternating main, X1, main, X2, …, main in each of `rounds`
+    rounds.  A block's figure is the median CPU time of its speeds after the first two; its ratio is that
+    over the geometric mean of the neighbouring main blocks.  {id(item): {"warm_cpu_ms", "warm_cpu_ratio_*"}}."""
+    block = lambda item: float(np.median(item.warm(calls)[2:]))      # noqa: E731
+    times = {id(i): [] for i in [main, *items]}
+    ratios = {id(i): [] for i in [main, *items]}
+    for _ in range(rounds):
+        before = block(main)
+        times[id(main)].append(before)
+        for i in items:
+            t = block(i)
+            after = block(main)
+            times[id(i)].append(t)
+            times[id(main)].append(after)
+            ratios[id(i)].append(t / np.sqrt(before * after))
+            before = after
+    ratios[id(main)] = [1.0]
+    return {k: {"warm_cpu_ms": 1e3 * float(np.median(times[k])), "warm_cpu_ratio_median": float(np.median(v)),
+                "warm_cpu_ratio_min": float(np.min(v)), "warm_cpu_ratio_max": float(np.max(v))}
+            for k, v in ratios.items()}
 
 
 # -- the page ------------------------------------------------------------------------------------
@@ -333,14 +369,22 @@ def page(doc):
         f"p{GEBT_CONVERGED[1]} with the same Coriolis setting).", "",
         f"Conditions: {doc['conditions']}", "",
         "| what | DOFs | error flap 1/2 [%] | error lag 1 [%] | CPU ms per speed | ratio, CPU time | "
-        "wall ms per speed, median (min–max) | ratio, wall time |",
-        "|---|---|---|---|---|---|---|---|"]
+        "wall ms per speed, median (min–max) | ratio, wall time | warm loop: CPU ms per speed | warm loop: ratio |",
+        "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         err = (pct(r["error_flap"]), pct(r["error_lag"])) if "error_flap" in r else ("—", "—")
+        warm = (f"{r['warm_cpu_ms']:.2f} | {r['warm_cpu_ratio_median']:.2f} ({r['warm_cpu_ratio_min']:.2f}–"
+                f"{r['warm_cpu_ratio_max']:.2f})") if "warm_cpu_ms" in r else "— | —"
         lines.append(f"| {r['what']} | {r['ndofs']} | {err[0]} | {err[1]} | {r['cpu_ms_median']:.2f} | "
                      f"**{r['cpu_ratio_median']:.2f}** ({r['cpu_ratio_min']:.2f}–{r['cpu_ratio_max']:.2f}) | "
                      f"{r['ms_median']:.2f} ({r['ms_min']:.2f}–{r['ms_max']:.2f}) | {r['ratio_median']:.2f} "
-                     f"({r['ratio_min']:.2f}–{r['ratio_max']:.2f}) |")
+                     f"({r['ratio_min']:.2f}–{r['ratio_max']:.2f}) | {warm} |")
+    lines += ["", f"*Warm loop*: each code as a Campbell sweep runs it, speed after speed in one loop — blocks of "
+              f"{WARM_CALLS} consecutive speeds, alternating the reference and each item, 5 rounds; the median "
+              "CPU time of a block's speeds after its first two, and its ratio to the neighbouring reference "
+              "blocks.  The columns before time every item as a single call between two single calls of the "
+              "reference in the other process, so each call starts with the caches and the interpreter's state "
+              "left by the other: that costs rotblade's many small numpy calls more than pyBModes' few large ones."]
     lines += ["", "GEBT per speed, the parts: rotblade's own `seconds` of each speed as shares of the speed's CPU "
               "time (CPU ms, medians), and the ratio to pyBModes without the labels (CPU time):", "",
               "| GEBT | DOFs | Newton it. | equilibrium | operators | eigen | labels | total | "

@@ -340,6 +340,12 @@ def page(P, R):
         "| target | measured today (loaded) | | what remains (measured breakdown) |",
         "|---|---|---|---|"]
     # 1. GEBT vs pyBModes, full physics
+    def warm(r):
+        if "warm_cpu_ms" not in r:
+            return ""
+        return (f"; in a warm loop (speed after speed, as a sweep runs: [peers.md](peers.md)) CPU "
+                f"{r['warm_cpu_ms']:.2f} ms vs {rows[main]['warm_cpu_ms']:.2f} ms: ratio "
+                f"**{r['warm_cpu_ratio_median']:.2f}** ({r['warm_cpu_ratio_min']:.2f}–{r['warm_cpu_ratio_max']:.2f})")
     acc = (f"flap 1/2 at ω0 within {100 * on['error_flap']:.3f} % (pyBModes {peers.PYBMODES_MAIN} el.: "
            f"{100 * rows[main]['error_flap']:.3f} %)")
     lines.append(
@@ -347,7 +353,8 @@ def page(P, R):
         f"time | CPU {on['cpu_ms_median']:.1f} ms vs {rows[main]['cpu_ms_median']:.2f} ms: ratio "
         f"**{on['cpu_ratio_median']:.1f}** ({on['cpu_ratio_min']:.1f}–{on['cpu_ratio_max']:.1f}); wall time ratio "
         f"{on['ratio_median']:.1f}; against `RotatingBlade.run()` with its defaults "
-        f"{gebt_pair_ratio(P, g_on, api['what'])[0]:.1f} | {verdict(on['cpu_ratio_median'] <= 1.0)} | "
+        f"{gebt_pair_ratio(P, g_on, api['what'])[0]:.1f}{warm(on)} | "
+        f"{verdict(max(on['cpu_ratio_median'], on.get('warm_cpu_ratio_median', 0)) <= 1.0)} | "
         f"CPU ms: equilibrium {on['equilibrium_cpu_ms']:.1f} ({on['newton_iterations']} Newton it.) + operators "
         f"{on['operators_cpu_ms']:.1f} + eigen {on['eigen_cpu_ms']:.1f} + labels {on['labels_cpu_ms']:.1f}; the "
         "equilibrium alone is ≈ " + f"{on['equilibrium_cpu_ms'] / rows[main]['cpu_ms_median']:.0f} × pyBModes' "
@@ -358,7 +365,8 @@ def page(P, R):
         f"`equilibrium = \"linear_prestress\"`) ≤ 1/5 of pyBModes' time | CPU time ratio "
         f"**{lp['cpu_ratio_median']:.2f}** ({lp['cpu_ratio_min']:.2f}–{lp['cpu_ratio_max']:.2f}), wall "
         f"{lp['ratio_median']:.2f}; target 0.2; with the nonlinear equilibrium (Coriolis off) "
-        f"{off['cpu_ratio_median']:.1f} | {verdict(lp['cpu_ratio_median'] <= 0.2)} | "
+        f"{off['cpu_ratio_median']:.1f}{warm(lp)} | "
+        f"{verdict(max(lp['cpu_ratio_median'], lp.get('warm_cpu_ratio_median', 0)) <= 0.2)} | "
         f"CPU ms: equilibrium (one linear solve) {lp['equilibrium_cpu_ms']:.2f} + operators (K + K_σ) "
         f"{lp['operators_cpu_ms']:.2f} + eigen {lp['eigen_cpu_ms']:.2f} + labels {lp['labels_cpu_ms']:.2f}; "
         f"the dense eigh of K, M alone is "
