@@ -120,7 +120,12 @@ def euler_bernoulli_rotating(lam, elements=200):
             s = slice(2 * e, 2 * e + 4)
             K[s, s] += wq * (np.outer(ddH, ddH) + lam ** 2 * (1 - x ** 2) / 2 * np.outer(dH, dH))
             M[s, s] += wq * np.outer(H, H)
-    return float(np.sqrt(scipy.linalg.eigh(K[2:, 2:], M[2:, 2:], eigvals_only=True)[0]))
+    # the reversed pencil M x = μ K x, μ = 1/ω²: the lowest ω² as the largest μ, to relative accuracy (the
+    # direct K x = ω² M x gives it only to ε·ω²_max, ~1e-6 here at 200 elements, and that moved the
+    # Southwell coefficient below by 1e-4 between the reference LAPACK and OpenBLAS)
+    n = K.shape[0] - 2
+    mu = scipy.linalg.eigh(M[2:, 2:], K[2:, 2:], eigvals_only=True, subset_by_index=[n - 1, n - 1])[0]
+    return float(1.0 / np.sqrt(mu))
 
 
 def test_the_reference_reproduces_wright_1982():
