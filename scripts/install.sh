@@ -12,9 +12,12 @@ here=$(cd "$(dirname "$0")/.." && pwd)
 venv=${1:-"$here/.venv"}
 
 # Everything numerical comes from Debian: its dolfinx is built against its numpy.
+# libopenblas0-serial: Debian's optimised BLAS/LAPACK, one thread, taken by numpy, scipy, PETSc and
+# MUMPS through the libblas.so.3/liblapack.so.3 alternatives instead of the reference BLAS that the
+# packages above pull in (measured by bench/blas.py: docs/results/blas.md).
 pkgs="python3-dolfinx-real python3-petsc4py-real python3-slepc4py-real python3-mpi4py
 python3-numpy python3-scipy python3-matplotlib python3-pytest python3-venv python3-pip
-python3-setuptools python3-wheel openmpi-bin
+python3-setuptools python3-wheel openmpi-bin libopenblas0-serial
 python3-h5py python3-meshio"
 
 missing=""

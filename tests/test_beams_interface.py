@@ -186,9 +186,11 @@ def test_shift_invert_equals_dense():
 
 # measured |ω_gyroscopic/ω_QZ − 1| at ω0 (the round-off of the two solves times each pencil's
 # eigenvalue condition, largest for the plate's ‖K‖/‖M‖; ARPACK's shift-invert against the QZ: 1.6e-12,
-# 2.7e-12, 5.8e-12, 4.0e-12, 3.4e-12), bounds ≈ 3× these
-GYRO_VS_QZ = {"gebt": (5.7e-14, 2e-13), "ancf_continuum": (3.1e-13, 1e-12), "ancf_plate": (1.9e-11, 6e-11),
-              "ancf_elastic_line": (3.2e-12, 1e-11), "ancf_elastic_line_hr": (4.2e-13, 1.5e-12)}
+# 2.7e-12, 5.8e-12, 4.0e-12, 3.4e-12): the larger of the reference LAPACK's and OpenBLAS's (scripts/
+# install.sh; gebt 5.7e-14 and 7.2e-13, …_hr 4.2e-13 and 3.8e-12, the others within 10 % of each
+# other), bounds ≈ 3× these
+GYRO_VS_QZ = {"gebt": (7.2e-13, 2.2e-12), "ancf_continuum": (3.1e-13, 1e-12), "ancf_plate": (2.1e-11, 6.5e-11),
+              "ancf_elastic_line": (3.2e-12, 1e-11), "ancf_elastic_line_hr": (3.8e-12, 1.2e-11)}
 
 
 @pytest.mark.parametrize("name", sorted(GYRO_VS_QZ))

@@ -215,16 +215,19 @@ def test_gebt_lag_column_with_the_svk_fibre_law():
 #: quadrature points permuted (the same sums in another order), moved the lowest frequencies at rest
 #: by up to 4.6e-9 (ancf_plate), 2.2e-10 (ancf_elastic_line), 2e-11 (…_hr), 9e-11 (ancf_continuum):
 #: the thin blade's K is ~1e11 × its first flap eigenvalue times M (solvers/eigen.rayleigh_refine), so
-#: 1e-10 cannot be asked of these columns from any reformulation; 5 × the floor is
+#: 1e-10 cannot be asked of these columns from any reformulation; 5 × the floor is.  GEBT's cells hold
+#: 1e-10 on the reference LAPACK (measured 3.1e-11), but on OpenBLAS (scripts/install.sh) its cells at
+#: Ω ≤ 0.1 ω0 move by 4.5e-10 (and ancf_continuum_nu0's by 2.8e-10): the dense eigensolve's own
+#: round-off, another library's order of the same sums; 3 × that is GEBT's floor
 ROUND_OFF_FLOOR = {"ancf_plate": 2.5e-8, "ancf_elastic_line": 1.1e-9, "ancf_elastic_line_hr": 1.1e-9,
-                   "ancf_continuum": 1.1e-9, "ancf_continuum_nu0": 1.1e-9}
+                   "ancf_continuum": 1.1e-9, "ancf_continuum_nu0": 1.1e-9, "gebt": 1.4e-9}
 
 
 def test_tables_unchanged():
     # Regression oracle, not a physics reference: docs/results/tables.csv holds every cell of
     # `rotblade tables` as written by the implementation before the closed-form ANCF operators
-    # (issue 13, "results unchanged: all frequencies as before to 1e-10 relative"), 1e-10 where
-    # the cell's round-off floor allows (GEBT), else ROUND_OFF_FLOOR; the physics references are
+    # (issue 13, "results unchanged: all frequencies as before to 1e-10 relative"), to each cell's
+    # round-off floor (ROUND_OFF_FLOOR, on either LAPACK); the physics references are
     # the paper's values, compared above.
     import csv
     from pathlib import Path
@@ -234,5 +237,5 @@ def test_tables_unchanged():
     now = cells()
     assert set(now) == set(stored)
     bad = {k: abs(now[k] - v) / abs(v) for k, v in stored.items()
-           if not abs(now[k] - v) <= ROUND_OFF_FLOOR.get(k[2], 1e-10) * abs(v)}
+           if not abs(now[k] - v) <= ROUND_OFF_FLOOR[k[2]] * abs(v)}
     assert not bad, f"cells changed beyond their round-off floor: {bad}"

@@ -133,7 +133,8 @@ def test_5_degenerate_pair_labels_tracking_and_coriolis_split():
     increment = {m: r["gap2_coriolis"] - r["gap2_plain"] for m, r in rows.items()}
     assert increment["gebt"] > 0, rows["gebt"]
     for model, r in rows.items():
-        assert r["error"] < 1e-12, r                             # measured 2e-15: exact by symmetry
+        # measured 4.7e-15 (reference LAPACK: exact by symmetry) and 4.1e-11 (OpenBLAS, scripts/install.sh)
+        assert r["error"] < 1.2e-10, r
         assert r["labels"] == {"flap", "lag"} and min(r["shares"]) > 0.99, r
         assert r["kept"], r
         assert abs(r["gap2_plain"] - 1) < PLAIN_GAP_TOL[model], r

@@ -236,16 +236,17 @@ def _gebt_frequencies(K, n=4):
 
 def test_default_shear_stiffness_leaves_the_frequencies_unchanged():
     # the shear-rigid stand-in SHEAR_RIGID_FACTOR × EA of Euler–Bernoulli data, on the paper's blade
-    # (the most slender in flap): 10× softer or stiffer moves the first six frequencies by < 3e-5
-    # (measured: ≤ 2e-5, the stiffer at the dense solve's conditioning limit); the blade's own shear
+    # (the most slender in flap): 10× softer moves the first six frequencies by < 3e-5 (measured 2.92e-5
+    # on both LAPACKs), 10× stiffer by < 1.2e-4, which is the dense solve's conditioning limit (measured
+    # 4.3e-6 on the reference LAPACK, 4.1e-5 on OpenBLAS); the blade's own shear
     # (kGA = 0.33 EA) moves lag 1 by 1e-3 ≈ 8 (w/L)², the Timoshenko correction
     s = S.RectangularSection(**PAPER)
     K = s.stiffness_matrix()
     args = (s.mass_per_length(), s.density * s.I_flap, s.density * s.I_lag, K[4, 4], K[5, 5], K[3, 3], K[0, 0])
     rigid = _gebt_frequencies(S.scalar_section(*args)[0], 6)
-    for factor in (0.1, 10.0):
+    for factor, rtol in ((0.1, 3e-5), (10.0, 1.2e-4)):
         k = factor * S.SHEAR_RIGID_FACTOR * K[0, 0]
         np.testing.assert_allclose(_gebt_frequencies(S.scalar_section(*args, shear_flap=k, shear_edge=k)[0], 6),
-                                   rigid, rtol=3e-5)
+                                   rigid, rtol=rtol)
     real = _gebt_frequencies(K, 6)
     assert 1e-4 < np.max(np.abs(rigid / real - 1)) < 8 * (s.width / 8.178698) ** 2
