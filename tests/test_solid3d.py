@@ -111,10 +111,11 @@ def test_no_coriolis_builds_no_gyroscopic_term_and_uses_eps():
     for (A, B) in ((ops["full"][0], ops["eps"][0]), (ops["full"][2], ops["eps"][2])):
         D = A.copy()
         D.axpy(-1.0, B)
-        # the same equilibrium, K and M: measured 0 on Debian 12; on Debian 13 M equal and K
-        # 5.3e-17·‖K‖ apart (the two scenes' residual kernels are generated separately and the
-        # equilibria agree to the last digit), so the bound is a few round-offs of ‖K‖
-        assert D.norm() <= 5e-16 * A.norm()
+        # the same equilibrium, K and M: M equal, K measured 0 on Debian 12 (either LAPACK), and on
+        # Debian 13 5.3e-17·‖K‖ apart on the reference BLAS, 5.8e-15·‖K‖ on its OpenBLAS (the two scenes'
+        # residual kernels are generated separately, so the two Newton solves, each through MUMPS,
+        # reach the equilibrium along round-off-different paths); the bound is 3× the largest
+        assert D.norm() <= 2e-14 * A.norm()
     # measured 3.6e-10 and 1.3e-9 (two equilibria within the SNES tolerance): the EPS and PEP
     # tolerances (1e-10) after the Rayleigh refinement
     np.testing.assert_allclose(freqs["full"], freqs["eps"], rtol=3e-9)
