@@ -51,6 +51,7 @@ import peers                                                         # noqa: E40
 
 QUIET_YARDSTICK_MS = 3.0      # pyBModes 10 el., one speed, on the quiet machine of the issue's table (commit 11cc754)
 SKIP_SECONDS = 180            # a row whose work takes longer (on a quiet machine) is not run: the largest solid
+DEMO_RUNS = 3                 # the demo's measured runs (after one warm-up): the median run is reported
 WALL_BOUND = 600              # a command's wall-time bound here, on a machine loaded by other jobs
 
 
@@ -440,7 +441,10 @@ def page(P, R):
         used = sum(v["setup"] + v["total"] for v in D["models"].values())
         lines.append(
             f"| `./do.sh demo`, warm (JIT cached) ≤ 15 s | `rotblade run scenes/maqueda2007.toml --quiet`: "
-            f"CPU time **{D['cpu']:.1f} s**, wall {D['wall']:.1f} s | {verdict(D['cpu'] <= 15.0)} | " + ", ".join(
+            f"CPU time **{D['cpu']:.1f} s**, wall {D['wall']:.1f} s"
+            + (f" (the median of {len(D['cpu_runs'])} runs: CPU " + ", ".join(f"{c:.1f}" for c in D["cpu_runs"])
+               + " s)" if "cpu_runs" in D else "")
+            + f" | {verdict(D['cpu'] <= 15.0)} | " + ", ".join(
                 f"{k} {v['setup'] + v['total']:.1f} s" for k, v in parts[:3]) + f", the other models "
             f"{sum(v['setup'] + v['total'] for _, v in parts[3:]):.1f} s; start-up, tracking, plots and files "
             f"{D['cpu'] - used:.1f} s (CPU; the models' parts are results.json's wall times × the process's CPU/wall) |")
@@ -589,8 +593,10 @@ def main(argv=None):
                 def demo_row():
                     warm, _ = run_cli(["run", str(ROOT / "scenes" / "maqueda2007.toml"), "--out",
                                        str(Path(d) / "warm"), "--quiet"], WALL_BOUND)
-                    out, ys = bracket(stick, lambda: demo_run(d, WALL_BOUND))
-                    return dict(out, yardstick_ms=ys, warmup_wall=warm)
+                    runs, ys = bracket(stick, lambda: [demo_run(d, WALL_BOUND) for _ in range(DEMO_RUNS)])
+                    out = sorted(runs, key=lambda r: r["cpu"])[len(runs) // 2]     # the median run, its parts
+                    return dict(out, yardstick_ms=ys, warmup_wall=warm, cpu_runs=[r["cpu"] for r in runs],
+                                wall_runs=[r["wall"] for r in runs])
                 row("demo", demo_row)
             if "solid" not in args.skip:
                 def solid_row():
