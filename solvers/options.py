@@ -6,6 +6,7 @@ the user (command line, PETSC_OPTIONS) has not set that key; afterwards the
 inserted defaults are removed again, so they cannot leak into another solver.
 """
 from contextlib import contextmanager
+from functools import lru_cache
 from types import MappingProxyType
 
 from petsc4py import PETSc
@@ -68,28 +69,52 @@ def command_line_options(args):
 
 
 def _type_classes():
-    """Option-name endings whose value names a PETSc/SLEPc type, and that type's class."""
+    """Option-name endings whose value names a PETSc/SLEPc type: (ending, what it names, the prefix of
+    its names' macros in the headers, the petsc4py/slepc4py class listing them)."""
     from slepc4py import SLEPc
-    return (("pc_factor_mat_solver_type", "MatSolverType", PETSc.Mat.SolverType),
-            ("ksp_type", "KSP type", PETSc.KSP.Type), ("pc_type", "PC type", PETSc.PC.Type),
-            ("snes_type", "SNES type", PETSc.SNES.Type), ("st_type", "SLEPc ST type", SLEPc.ST.Type),
-            ("eps_type", "SLEPc EPS type", SLEPc.EPS.Type), ("pep_type", "SLEPc PEP type", SLEPc.PEP.Type))
+    return (("pc_factor_mat_solver_type", "MatSolverType", "MATSOLVER", PETSc.Mat.SolverType),
+            ("ksp_type", "KSP type", "KSP", PETSc.KSP.Type), ("pc_type", "PC type", "PC", PETSc.PC.Type),
+            ("snes_type", "SNES type", "SNES", PETSc.SNES.Type), ("st_type", "SLEPc ST type", "ST", SLEPc.ST.Type),
+            ("eps_type", "SLEPc EPS type", "EPS", SLEPc.EPS.Type), ("pep_type", "SLEPc PEP type", "PEP", SLEPc.PEP.Type))
+
+
+#: macros of the same prefix that name something else (line searches, initial guesses, GAMG variants)
+_OTHER_MACROS = ("SNESLINESEARCH", "SNESMS", "KSPGUESS", "PCGAMG", "PCMG", "PCFIELDSPLIT")
+
+
+@lru_cache(maxsize=None)
+def _header_names(prefix):
+    """The type names #defined as {prefix}NAME "name" in the PETSc and SLEPc headers of this build, where
+    they are installed: the names petsc4py's lists lack (PETSc 3.18's SNES newtontrdc) are valid too."""
+    import glob
+    import os
+    import re
+    import petsc4py
+    petsc = petsc4py.get_config()["PETSC_DIR"]
+    slepc = petsc.replace("petscdir", "slepcdir").replace("/petsc", "/slepc")
+    pattern = re.compile(r'#define\s+(%s[A-Z0-9_]*)\s+"([A-Za-z0-9_]+)"' % prefix)
+    names = set()
+    for folder in (os.path.join(petsc, "include"), os.path.join(slepc, "include")):
+        for path in glob.glob(os.path.join(folder, "*.h")):
+            with open(path, errors="replace") as f:
+                names.update(v for m, v in pattern.findall(f.read()) if not m.startswith(_OTHER_MACROS))
+    return names
 
 
 def invalid_types(names):
-    """(option, value, what it must be, the allowed values) for each of the option names (as
+    """(option, value, what it must be, the usual values) for each of the option names (as
     PETSc.Options().getAll() keys, no dash) that selects a solver, preconditioner, spectral
-    transformation or factorisation package by a name PETSc/SLEPc does not know — checked before
-    anything is computed, whether or not the scene configures that solver (PETSc itself would only
-    fail once the solver is set up, at every speed)."""
+    transformation or factorisation package by a name PETSc/SLEPc does not know (petsc4py's and
+    slepc4py's lists and the build's headers) — checked before anything is computed, whether or not the
+    scene configures that solver (PETSc itself would only fail once the solver is set up, at every speed)."""
     given = PETSc.Options().getAll()
     out = []
     for name in names:
-        for ending, what, kind in _type_classes():
+        for ending, what, prefix, listing in _type_classes():
             if name == ending or name.endswith("_" + ending):
-                allowed = sorted({v for k, v in vars(kind).items() if not k.startswith("_") and isinstance(v, str)})
-                if given.get(name) not in allowed:
-                    out.append((name, given.get(name), what, allowed))
+                listed = sorted({v for k, v in vars(listing).items() if not k.startswith("_") and isinstance(v, str)})
+                if given.get(name) not in listed and given.get(name) not in _header_names(prefix):
+                    out.append((name, given.get(name), what, listed))
                 break
     return out
 

@@ -142,13 +142,15 @@ def test_command_line_options_override_defaults(tmp_path):
 
 def test_solver_type_names_are_checked_against_petsc_and_slepc():
     """Every option that names a solver type by an ending rotblade checks, valid and misspelt: only the
-    misspelt are returned, with what the value must be; other options (-pc_gamg_type, -pep_nev) are not
-    judged here."""
+    misspelt are returned, with what the value must be; other options (-pc_gamg_type, -pep_nev, a line
+    search type) are not judged here."""
     from rotblade.solvers.options import command_line_options, invalid_types
     good = ["-pep_type", "toar", "-eps_type", "krylovschur", "-st_type", "sinvert", "-st_ksp_type", "preonly",
             "-st_pc_type", "cholesky", "-st_pc_factor_mat_solver_type", "mumps", "-equilibrium_snes_type",
             "newtonls", "-equilibrium_ksp_type", "gmres", "-equilibrium_pc_type", "gamg",
-            "-equilibrium_pc_gamg_type", "whatever", "-pep_nev", "3"]
+            "-equilibrium_pc_gamg_type", "whatever", "-pep_nev", "3",
+            "-equilibrium_snes_linesearch_type", "bt", "-st_ksp_type", "pipegcr",
+            "-snes_type", "newtontrdc"]     # a SNES type petsc4py 3.18's SNES.Type lacks: known from the headers
     bad = ["-pep_type", "tor", "-st_pc_factor_mat_solver_type", "mumsp", "-equilibrium_snes_type", "newton",
            "-ksp_type", "GMRES"]
     with command_line_options(good) as given:
