@@ -32,6 +32,8 @@ import numpy as np                                                   # noqa: E40
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
+sys.path.insert(0, str(HERE))
+import performance                                                   # noqa: E402  (its process-timing helpers)
 LIB = Path("/usr/lib") / f"{platform.machine()}-linux-gnu"
 #: the libraries compared: the folders holding their libblas.so.3 and liblapack.so.3
 LIBRARIES = {"reference (netlib)": [LIB / "blas", LIB / "lapack"], "OpenBLAS (serial)": [LIB / "openblas-serial"]}
@@ -46,7 +48,6 @@ def loaded_blas():
 
 def measure_here():
     """The kernels, in this process (on whichever library the loader gave it)."""
-    sys.path.insert(0, str(ROOT))
     import scipy.linalg
     from rotblade.examples import paper_model
     from rotblade.study import SpeedSolver
@@ -73,23 +74,19 @@ def measure_here():
     return out
 
 
-def child(args, env, timeout=900):
-    r = subprocess.run([sys.executable, *args], capture_output=True, text=True, env=env, timeout=timeout, check=True)
+def kernels(env, timeout=900):
+    """measure_here() in a process of its own, `env` over the environment."""
+    r = subprocess.run([sys.executable, str(Path(__file__).resolve()), "--here"], capture_output=True, text=True,
+                       env=dict(os.environ, **env), timeout=timeout, check=True)
     return json.loads(r.stdout.strip().splitlines()[-1])
 
 
 def demo(env, timeout=900):
-    """The demo's CPU and wall time as a process (its children's rusage)."""
-    import resource
-    from_root = [str(Path(sys.executable).with_name("rotblade"))]
+    """The demo's wall and CPU time as a process (bench/performance.py's run_cli)."""
     with tempfile.TemporaryDirectory(prefix="rotblade-blas-") as d:
-        ru0 = resource.getrusage(resource.RUSAGE_CHILDREN)
-        t0 = time.perf_counter()
-        subprocess.run(from_root + ["run", str(ROOT / "scenes" / "maqueda2007.toml"), "--quiet", "--out", d],
-                       capture_output=True, text=True, env=env, timeout=timeout, check=True)
-        wall = time.perf_counter() - t0
-        ru1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return {"demo_wall": wall, "demo_cpu": (ru1.ru_utime + ru1.ru_stime) - (ru0.ru_utime + ru0.ru_stime)}
+        wall, cpu = performance.run_cli(["run", str(ROOT / "scenes" / "maqueda2007.toml"), "--quiet", "--out", d],
+                                        timeout, env)
+    return {"demo_wall": wall, "demo_cpu": cpu}
 
 
 def measure(rounds):
@@ -100,9 +97,9 @@ def measure(rounds):
     samples = {name: [] for name in LIBRARIES}
     for r in range(rounds):
         for name, folders in (LIBRARIES.items() if r % 2 == 0 else reversed(LIBRARIES.items())):
-            env = dict(os.environ, LD_LIBRARY_PATH=":".join(str(p) for p in folders))
-            s = child([str(Path(__file__).resolve()), "--here"], env)
-            solid = child([str(HERE / "performance.py"), "--solid"], env)
+            env = {"LD_LIBRARY_PATH": ":".join(str(p) for p in folders)}
+            s = kernels(env)
+            solid = performance.solid_cost(900, env=env)
             s.update({k: solid[k] for k in ("speed", "eps_reference", "sweep_per_speed", "sweep_eps_reference")})
             s.update(demo(env))
             samples[name].append(s)

@@ -94,11 +94,12 @@ def children_cpu():
     return ru.ru_utime + ru.ru_stime
 
 
-def run_cli(args, timeout):
-    """`rotblade ARGS` as a process: (wall seconds, CPU seconds of the process)."""
+def run_cli(args, timeout, env=None):
+    """`rotblade ARGS` as a process: (wall seconds, CPU seconds of the process); `env`: variables set over
+    the MPI-ready environment."""
     from rotblade.examples import mpi_env, rotblade_command
     c0, t0 = children_cpu(), time.perf_counter()
-    r = subprocess.run(rotblade_command() + list(args), capture_output=True, text=True, env=mpi_env(),
+    r = subprocess.run(rotblade_command() + list(args), capture_output=True, text=True, env={**mpi_env(), **(env or {})},
                        timeout=timeout)
     wall, cpu = time.perf_counter() - t0, children_cpu() - c0
     if r.returncode != 0:
@@ -156,10 +157,10 @@ def demo_run(folder, timeout):
 UNSHARED = "-equilibrium_snes_mf_operator false -equilibrium_ksp_type preonly"
 
 
-def solid_cost(timeout, petsc_options=""):
+def solid_cost(timeout, petsc_options="", env=None):
     """`python bench/performance.py --solid` in its own process (the solid's PETSc state stays there),
-    PETSC_OPTIONS set to `petsc_options`."""
-    env = dict(os.environ, PETSC_OPTIONS=petsc_options)
+    PETSC_OPTIONS set to `petsc_options`, `env`'s variables over the environment."""
+    env = dict(os.environ, PETSC_OPTIONS=petsc_options, **(env or {}))
     r = subprocess.run([sys.executable, str(Path(__file__).resolve()), "--solid"], capture_output=True, text=True,
                        timeout=timeout, check=True, env=env)
     return json.loads(r.stdout.strip().splitlines()[-1])
