@@ -255,9 +255,7 @@ class FiniteElementModel:
         self.set_speed(omega)
         self.x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
         K = self._matrix(self._stiffness(), 1.0)
-        if "mass" not in self._mats:
-            self._matrix("mass", 0.0)           # constant: assembled once
-        M = self._mats["mass"]
+        M = self._mats.get("mass") or self._assembled_once("mass")       # constant
         G = self._gyroscopic() if self.effects.needs_gyroscopic(omega) else None
         return K, G, M
 
@@ -273,7 +271,18 @@ class FiniteElementModel:
                 self._gyroscopic_speed = omega
             return self._mats[name]
         self._gyroscopic_speed = omega if omega != 0.0 else None
-        return self._matrix(name, 0.0)
+        return self._assembled_once(name) if self._state_free(name) else self._matrix(name, 0.0)
+
+    def _assembled_once(self, name):
+        """Form `name` assembled into a new matrix, kept without its pattern's explicit zeros
+        (compat.without_zeros: the mass's cross-component couplings, most of G's), for a matrix that
+        is not assembled again (the mass; a state-free G, rescaled): each product with it, two per
+        iteration of the gyroscopic eigensolver, then reads only its nonzeros."""
+        self._mats.pop(name, None)
+        full = self._matrix(name, 0.0)
+        self._mats[name] = compat.without_zeros(full)
+        full.destroy()
+        return self._mats[name]
 
     def _state_free(self, name):
         """Whether form `name` does not depend on the state u (UFL: u is none of its coefficients)."""
@@ -298,7 +307,7 @@ class FiniteElementModel:
     def lumped_mass(self):
         """Row sums of M on the owned dofs: nodal masses, per component (zero on the clamped rows)."""
         if not hasattr(self, "_lumped"):
-            M = self._mats.get("mass") or self._matrix("mass", 0.0)
+            M = self._mats.get("mass") or self._assembled_once("mass")
             ones, rowsum = M.createVecs()
             ones.set(1.0)
             M.mult(ones, rowsum)

@@ -74,10 +74,14 @@ def _gyroscopic_after_a_sweep(model, speeds):
     and a fresh assembly of its form at that speed, in the same state."""
     for omega in speeds:
         _, G, _ = model.operators(omega)
-    fresh = G.duplicate()
+    return G, _fresh(model, "gyroscopic")
+
+
+def _fresh(model, name):
+    """Form `name` assembled into a new matrix of dolfinx's pattern, in the model's current state."""
     from rotblade import compat
-    compat.assemble_matrix(fresh, model.form("gyroscopic"), model.bcs, 0.0)
-    return G, fresh
+    A = compat.create_matrix(model.form(name))
+    return compat.assemble_matrix(A, model.form(name), model.bcs, 0.0)
 
 
 @pytest.mark.parametrize("case", ["solid", "plate_with_tip_body"])
@@ -98,10 +102,46 @@ def test_the_rescaled_coriolis_matrix_is_the_assembled_one(case):
     n0 = model.assembled.get("gyroscopic", 0)
     G, fresh = _gyroscopic_after_a_sweep(model, [0.3 * OMEGA0, 0.8 * OMEGA0, 2.5 * OMEGA0])
     assert model.assembled["gyroscopic"] - n0 == 1        # the sweep's three speeds: one assembly
-    diff = G.copy()
-    diff.axpy(-1.0, fresh)
+    diff = fresh.copy()
+    diff.axpy(-1.0, G)                           # G's pattern is a subset of dolfinx's (compat.without_zeros)
     assert diff.norm() <= 1e-14 * fresh.norm(), diff.norm() / fresh.norm()
     assert fresh.norm() > 0.0
+
+
+@pytest.mark.parametrize("case", ["solid", "plate"])
+def test_the_mass_and_coriolis_matrices_keep_only_their_nonzeros(case):
+    """M and a state-free G are assembled once and kept without the explicit zeros of dolfinx's pattern,
+    which couples every component of a node with every other (models/fem.py `_assembled_once`,
+    compat.without_zeros).  They are the assembled matrices entry for entry, their diagonal stays in
+    the pattern, their products are bitwise those of the full pattern (each row summed in the same
+    order), and they hold fewer entries: the solid's mass couples no two components, and G about z
+    only x with y."""
+    from rotblade.registry import build
+    solid = case == "solid"
+    sc = parse(paper_scene(rotation={"speed_fractions": [0.0, 1.0]},
+                           model=[{"name": "m", "type": "solid3d" if solid else "plate",
+                                   "resolution": [8, 2, 1] if solid else [8, 2]}]))
+    model = build(sc.models[0], sc, MPI.COMM_WORLD)
+    _, G, M = model.operators(OMEGA0)
+    x = G.createVecs()[0]
+    x.setRandom()
+    for name, A in (("mass", M), ("gyroscopic", G)):
+        full = _fresh(model, name)
+        diff = full.copy()
+        diff.axpy(-1.0, A)
+        assert diff.norm() == 0.0
+        y, z = A.createVecs()[1], full.createVecs()[1]
+        A.mult(x, y), full.mult(x, z)
+        assert np.array_equal(y.getArray(), z.getArray())
+        ia, ja, _ = A.getValuesCSR()
+        start = A.getOwnershipRange()[0]
+        rows = np.repeat(np.arange(ia.size - 1), np.diff(ia)) + start
+        assert np.count_nonzero(ja == rows) == ia.size - 1          # every row keeps its diagonal
+        nnz, nnz_full = A.getInfo()["nz_used"], full.getInfo()["nz_used"]
+        if solid:
+            assert nnz <= nnz_full / (3 if name == "mass" else 4.5) + (ia.size - 1)   # + the diagonal
+        else:
+            assert nnz < nnz_full
 
 
 @pytest.mark.parametrize("coriolis", [True, False], ids=["PEP", "EPS"])
