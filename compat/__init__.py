@@ -113,6 +113,10 @@ def vector_space(mesh, degree, family="Lagrange", dim=None):
 #: default, 10 s, is shorter than one compile of the twisted plate's tangent (≈ 60 s, 1.4 MB of C): a second
 #: worker on a cold cache (batch workers, CI's first run) failed with "JIT compilation timed out"
 JIT_TIMEOUT = 900
+#: the C compiler's flags for the generated kernels.  dolfinx's default is -O2; -O3 (portable, and no
+#: reassociation of floating-point sums, so the same numbers) assembles the solid's tangent in 0.74 × the
+#: time (Q2 80×4×1: 100 → 74 ms, of which ≈ 46 ms is the insertion into the matrix, not the kernel)
+JIT_COMPILE_ARGS = ("-O3", "-g0")
 #: a partial compile (the generated .c without its .c.cached mark) older than this was left by a killed
 #: run: no compile takes half an hour, and waiting on it would only time out
 STALE_COMPILE_SECONDS = 1800
@@ -157,7 +161,8 @@ def form(a, jit_options=None):
     every call waits up to JIT_TIMEOUT for a compile of the same form by another process."""
     if not _cleaned:
         _cleaned.append(clean_stale_compiles())
-    kwargs = {_JIT_KEY: {"timeout": JIT_TIMEOUT, **(jit_options or {})}}
+    kwargs = {_JIT_KEY: {"timeout": JIT_TIMEOUT, "cffi_extra_compile_args": list(JIT_COMPILE_ARGS),
+                         **(jit_options or {})}}
     return dolfinx.fem.form(a, **kwargs)
 
 
