@@ -241,13 +241,16 @@ def _writable(folders, comm=None):
 
 
 def _petsc_types_ok(petsc_args):
-    """False (after one line per option) if a PETSc/SLEPc option of the command line names a solver
-    type that does not exist (-st_pc_type nonsense): bad input, refused before anything is computed."""
+    """False (after one line per option) if a PETSc/SLEPc option names a solver type that does not exist
+    (-st_pc_type nonsense): bad input, refused before anything is computed.  Checked: the command line's
+    options and those PETSc read at start-up (the PETSC_OPTIONS variable, a .petscrc file)."""
+    from petsc4py import PETSc
     from rotblade.solvers.options import command_line_options, invalid_types
     with command_line_options(petsc_args) as given:
-        bad = invalid_types(given)
+        bad = invalid_types(sorted(set(PETSc.Options().getAll()) | set(given)))
     for name, value, what, allowed in bad if _rank0() else ():
-        _error(f"PETSc option -{name} {value}: not a {what}; one of {', '.join(allowed)}")
+        where = "" if name in given else " (from PETSC_OPTIONS or a PETSc options file)"
+        _error(f"PETSc option -{name} {value}{where}: not a {what}; one of {', '.join(allowed)}")
     return not bad
 
 

@@ -129,15 +129,15 @@ def mpi_env():
     return env
 
 
-def run_cli(args, mpi=None, timeout=900):
-    """Run `rotblade ARGS` in a subprocess (under mpirun -n MPI if given)."""
+def run_cli(args, mpi=None, timeout=900, env=None):
+    """Run `rotblade ARGS` in a subprocess (under mpirun -n MPI if given; `env`: variables added)."""
     cmd = rotblade_command() + list(args)
     if mpi:
         mpirun = shutil.which("mpirun")
         if mpirun is None:
             raise FileNotFoundError("mpirun not found")
         cmd = [mpirun, "-n", str(mpi)] + cmd
-    return subprocess.run(cmd, capture_output=True, text=True, env=mpi_env(), timeout=timeout)
+    return subprocess.run(cmd, capture_output=True, text=True, env={**mpi_env(), **(env or {})}, timeout=timeout)
 
 
 def paper_sweep(model, fractions=paper.SPEED_FRACTIONS, nmodes=8):

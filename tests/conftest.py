@@ -21,11 +21,11 @@ def dense_array(A):
     return out
 
 
-def run_cli(args, mpi=None, timeout=900):
+def run_cli(args, mpi=None, timeout=900, env=None):
     """examples.run_cli, skipping the test where mpirun is missing."""
     if mpi and shutil.which("mpirun") is None:
         pytest.skip("mpirun not found")
-    return examples.run_cli(args, mpi, timeout)
+    return examples.run_cli(args, mpi, timeout, env)
 
 
 @pytest.fixture(autouse=True)

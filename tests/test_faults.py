@@ -103,6 +103,9 @@ FAULT_CASES = [
      "PETSc option -pep_type nonsense: not a SLEPc PEP type; one of ciss, jd, linear, qarnoldi, stoar, toar"),
     ("petsc-option-bad-type-batch", {"command": "batch", "args": ["-equilibrium_ksp_type", "gmress"]}, 2,
      "rotblade batch with an unknown KSP type", "PETSc option -equilibrium_ksp_type gmress: not a KSP type"),
+    ("petsc-option-bad-type-environment", {"scene": {"model": GEBT + SOLID}, "env": {"PETSC_OPTIONS": "-st_pc_type lux"}},
+     2, "an unknown type in the PETSC_OPTIONS variable, which PETSc reads at start-up: refused up front too",
+     "PETSc option -st_pc_type lux (from PETSC_OPTIONS or a PETSc options file): not a PC type"),
     # -- the Campbell diagram: user text is text, a plot never changes the status of results
     ("title-mathtext", {"scene": {"title": "$\\frac$"}, "files": ["out/campbell.png"]}, 0,
      "a title that is bad mathtext is drawn as it is written", ""),
@@ -159,7 +162,7 @@ def _run_case(tmp_path, change):
     command = change.get("command", "run")
     args = [command, str(scene), "--out", str(out), *_subst(change.get("args", []), tmp_path, out)]
     if not change.get("interrupt"):
-        return run_cli(args, mpi=change.get("mpi"), timeout=120)
+        return run_cli(args, mpi=change.get("mpi"), timeout=120, env=change.get("env"))
     proc = subprocess.Popen(rotblade_command() + args, env=mpi_env(), text=True,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     t0 = time.time()
