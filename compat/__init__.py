@@ -181,24 +181,6 @@ def create_matrix(a):
     return dolfinx.fem.petsc.create_matrix(a)
 
 
-def without_zeros(A):
-    """A new AIJ matrix with the entries of assembled A except its stored exact zeros (diagonal kept).
-
-    dolfinx stores the whole element matrix in a pattern that couples every component of a node
-    with every other: the mass's cross-component couplings, and all but the (x, y) ones of a
-    Coriolis matrix about z, are zeros that every product would still read (2/3 and 7/9 of the
-    demo solid's entries).  Dropping exact zeros leaves each row's sum, taken in the same order,
-    bitwise the same.  Rows: this rank's; columns: global, as getValuesCSR gives them."""
-    ia, ja, a = A.getValuesCSR()
-    rows = np.repeat(np.arange(ia.size - 1, dtype=ia.dtype), np.diff(ia))          # local row of each entry
-    keep = (a != 0) | (ja == rows + A.getOwnershipRange()[0])
-    ib = np.zeros_like(ia)
-    np.cumsum(np.bincount(rows[keep], minlength=ia.size - 1), out=ib[1:])
-    B = PETSc.Mat().createAIJ(A.getSizes(), csr=(ib, ja[keep], a[keep]), comm=A.getComm())
-    B.assemble()
-    return B
-
-
 def create_vector(L):
     return dolfinx.fem.petsc.create_vector(L)
 

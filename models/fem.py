@@ -274,15 +274,21 @@ class FiniteElementModel:
         return self._assembled_once(name) if self._state_free(name) else self._matrix(name, 0.0)
 
     def _assembled_once(self, name):
-        """Form `name` assembled into a new matrix, kept without its pattern's explicit zeros
-        (compat.without_zeros: the mass's cross-component couplings, most of G's), for a matrix that
-        is not assembled again (the mass; a state-free G, rescaled): each product with it, two per
-        iteration of the gyroscopic eigensolver, then reads only its nonzeros."""
-        self._mats.pop(name, None)
-        full = self._matrix(name, 0.0)
-        self._mats[name] = compat.without_zeros(full)
-        full.destroy()
-        return self._mats[name]
+        """Form `name` assembled into a new matrix that keeps only the entries that are not exactly zero,
+        for a matrix that is not assembled again (the mass; a state-free G, rescaled).
+
+        dolfinx's pattern couples every component of a node with every other; the mass has no
+        cross-component entries and a Coriolis matrix about z only the x–y ones (2/3 and 7/9 of the
+        demo solid's entries are zeros).  PETSc skips the zeros an element adds (IGNORE_ZERO_ENTRIES,
+        the diagonal always kept) and the final assembly squeezes the unused places out, in place: each
+        product with the matrix, two per iteration of the gyroscopic eigensolver, then reads only its
+        nonzeros, each row summed in the same order as before (bitwise the same products)."""
+        old = self._mats.pop(name, None)
+        if old is not None:
+            old.destroy()
+        self._mats[name] = self._new_matrix(name)
+        self._mats[name].setOption(PETSc.Mat.Option.IGNORE_ZERO_ENTRIES, True)
+        return self._matrix(name, 0.0)
 
     def _state_free(self, name):
         """Whether form `name` does not depend on the state u (UFL: u is none of its coefficients)."""

@@ -103,7 +103,7 @@ def test_the_rescaled_coriolis_matrix_is_the_assembled_one(case):
     G, fresh = _gyroscopic_after_a_sweep(model, [0.3 * OMEGA0, 0.8 * OMEGA0, 2.5 * OMEGA0])
     assert model.assembled["gyroscopic"] - n0 == 1        # the sweep's three speeds: one assembly
     diff = fresh.copy()
-    diff.axpy(-1.0, G)                           # G's pattern is a subset of dolfinx's (compat.without_zeros)
+    diff.axpy(-1.0, G)                           # G's pattern is a subset of dolfinx's (models/fem.py _assembled_once)
     assert diff.norm() <= 1e-14 * fresh.norm(), diff.norm() / fresh.norm()
     assert fresh.norm() > 0.0
 
@@ -111,8 +111,7 @@ def test_the_rescaled_coriolis_matrix_is_the_assembled_one(case):
 @pytest.mark.parametrize("case", ["solid", "plate"])
 def test_the_mass_and_coriolis_matrices_keep_only_their_nonzeros(case):
     """M and a state-free G are assembled once and kept without the explicit zeros of dolfinx's pattern,
-    which couples every component of a node with every other (models/fem.py `_assembled_once`,
-    compat.without_zeros).  They are the assembled matrices entry for entry, their diagonal stays in
+    which couples every component of a node with every other (models/fem.py `_assembled_once`).  They are the assembled matrices entry for entry, their diagonal stays in
     the pattern, their products are bitwise those of the full pattern (each row summed in the same
     order), and they hold fewer entries: the solid's mass couples no two components, and G about z
     only x with y."""
