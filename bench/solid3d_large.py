@@ -132,6 +132,14 @@ def page(doc):
                      f"{1024 ** 2 * r['maxrss_gb'] / r['ndofs']:.1f} | {r['newton']} | {r['frequencies'][0]:.6f} | {rel} |")
     lines += ["", "\"vs MUMPS\": the largest relative difference of the 6 frequencies from the direct path's on "
               "the same mesh.", ""]
+    apart = {}                   # rows --merge'd from runs of their own, by their conditions
+    for r in rows:
+        if r.get("conditions"):
+            apart.setdefault(r["conditions"], []).append(f"{'×'.join(map(str, r['resolution']))} {r['solver']} "
+                                                         f"-n {r['ranks']}")
+    if apart:
+        lines += ["Rows measured in runs of their own, not in the run of the conditions at the top: "
+                  + "; ".join(f"{', '.join(v)} ({k})" for k, v in apart.items()) + ".", ""]
     F = fits(rows)
     if F:
         lines += ["**Projection to 1 000 000 DOFs** (power laws fitted to the largest serial runs of each path; "
