@@ -59,19 +59,20 @@ def measure(res, degree, repeats=3):
         t1 = time.perf_counter()
         K, G, M = m.operators(omega)
         t2 = time.perf_counter()
-        ms = solve_modes(K, M, G, nmodes=6, stiffness_quadratic=m.stiffness_quadratic)
+        ms = solve_modes(K, M, G, nmodes=6, stiffness_quadratic=m.stiffness_quadratic, options=m.eigen_options)
         t3 = time.perf_counter()
         return (t1 - t0, t2 - t1, t3 - t2), flap_lag(label_modes(m, ms.modes)), (K, M)
 
-    eq = EquilibriumSolver(m)
     for rep in range(repeats):           # best of `repeats`: the machine's noise is not the code's cost
         for omega in (0.0, OMEGA0):
             m.reset()
+            eq = EquilibriumSolver(m)    # a new one: from rest, with no factorisation kept from before
             (te, to, tm), f, (K, M) = modes_at(omega, eq)
+            eq.destroy()
             freqs[omega] = f
             if omega:
                 t0 = time.perf_counter()
-                solve_modes(K, M, None, nmodes=6, refine=False)
+                solve_modes(K, M, None, nmodes=6, refine=False, options=m.eigen_options)   # MUMPS LDLᵀ, as the model
                 tref = time.perf_counter() - t0
                 cur = {"equilibrium": te, "operators": to, "modes": tm, "eps_reference": tref}
                 best = {k: min(v, best.get(k, v)) for k, v in cur.items()}
