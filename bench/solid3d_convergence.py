@@ -10,6 +10,7 @@ rate) and ν = 0 (smooth; the rate of Q2 bending).
 """
 import argparse
 import json
+import os
 import time
 from pathlib import Path
 
@@ -70,10 +71,17 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", default=str(HERE.parent / "docs" / "results"))
     out = Path(ap.parse_args().out)
+    from machine import cpu_name                      # bench/machine.py
+    from peers import commit
+    load0 = os.getloadavg()[0]
     results = {nu: study(nu > 0) for nu in (0.3, 0.0)}
+    conditions = (f"{cpu_name()}, {os.cpu_count()} cores; commit {commit()}; 1-min load {load0:.2f} before, "
+                  f"{os.getloadavg()[0]:.2f} after; time: the study of the two speeds (0 and ω0) in this "
+                  "process, the model's set-up included (the first case also loads the JIT cache)")
     out.mkdir(parents=True, exist_ok=True)
-    (out / "solid3d_convergence.json").write_text(json.dumps({str(k): v for k, v in results.items()}, indent=1))
-    md = "\n\n".join(markdown(results[nu], nu) for nu in (0.3, 0.0))
+    (out / "solid3d_convergence.json").write_text(json.dumps({"conditions": conditions,
+                                                              **{str(k): v for k, v in results.items()}}, indent=1))
+    md = f"Conditions: {conditions}.\n\n" + "\n\n".join(markdown(results[nu], nu) for nu in (0.3, 0.0))
     (out / "solid3d_convergence.md").write_text(md + "\n")
     print(md)
 
