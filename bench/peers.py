@@ -45,7 +45,7 @@ from pathlib import Path                                             # noqa: E40
 
 import numpy as np                                                   # noqa: E402
 
-from machine import cpu_name                                         # noqa: E402  (bench/machine.py)
+from machine import commit, cpu_name                                 # noqa: E402  (bench/machine.py)
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
@@ -62,17 +62,6 @@ GEBT_CONVERGED = (64, 4)
 
 
 # -- machine and conditions ------------------------------------------------------------------
-def commit():
-    try:
-        sha = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
-                             text=True, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=ROOT,
-                               capture_output=True, text=True).stdout.strip()
-        return sha + ("+changes" if dirty else "")
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
-
-
 def conditions(load_before, load_after):
     """One sentence: the machine and whether it was quiet (1-minute load below 0.5 before and after)."""
     quiet = max(load_before, load_after) < 0.5

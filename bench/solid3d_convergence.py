@@ -71,8 +71,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", default=str(HERE.parent / "docs" / "results"))
     out = Path(ap.parse_args().out)
-    from machine import cpu_name                      # bench/machine.py
-    from peers import commit
+    from machine import commit, cpu_name              # bench/machine.py
     load0 = os.getloadavg()[0]
     results = {nu: study(nu > 0) for nu in (0.3, 0.0)}
     conditions = (f"{cpu_name()}, {os.cpu_count()} cores; commit {commit()}; 1-min load {load0:.2f} before, "
