@@ -255,7 +255,7 @@ class FiniteElementModel:
         self.set_speed(omega)
         self.x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
         K = self._matrix(self._stiffness(), 1.0)
-        M = self._mats.get("mass") or self._assembled_once("mass")       # constant
+        M = self._mass()
         G = self._gyroscopic() if self.effects.needs_gyroscopic(omega) else None
         return K, G, M
 
@@ -272,6 +272,10 @@ class FiniteElementModel:
             return self._mats[name]
         self._gyroscopic_speed = omega if omega != 0.0 else None
         return self._assembled_once(name) if self._state_free(name) else self._matrix(name, 0.0)
+
+    def _mass(self):
+        """M: constant, assembled at its first use."""
+        return self._mats["mass"] if "mass" in self._mats else self._assembled_once("mass")
 
     def _assembled_once(self, name):
         """Form `name` assembled into a new matrix that keeps only the entries that are not exactly zero,
@@ -313,7 +317,7 @@ class FiniteElementModel:
     def lumped_mass(self):
         """Row sums of M on the owned dofs: nodal masses, per component (zero on the clamped rows)."""
         if not hasattr(self, "_lumped"):
-            M = self._mats.get("mass") or self._assembled_once("mass")
+            M = self._mass()
             ones, rowsum = M.createVecs()
             ones.set(1.0)
             M.mult(ones, rowsum)

@@ -247,7 +247,7 @@ def _petsc_types_ok(petsc_args):
     from petsc4py import PETSc
     from rotblade.solvers.options import command_line_options, invalid_types
     with command_line_options(petsc_args) as given:
-        bad = invalid_types(sorted(set(PETSc.Options().getAll()) | set(given)))
+        bad = invalid_types(sorted(PETSc.Options().getAll()))     # the command line's `given` among them
     for name, value, what, allowed in bad if _rank0() else ():
         where = "" if name in given else " (from PETSC_OPTIONS or a PETSc options file)"
         _error(f"PETSc option -{name} {value}{where}: not a {what}; one of {', '.join(allowed)}")

@@ -111,10 +111,10 @@ def test_the_rescaled_coriolis_matrix_is_the_assembled_one(case):
 @pytest.mark.parametrize("case", ["solid", "plate"])
 def test_the_mass_and_coriolis_matrices_keep_only_their_nonzeros(case):
     """M and a state-free G are assembled once and kept without the explicit zeros of dolfinx's pattern,
-    which couples every component of a node with every other (models/fem.py `_assembled_once`).  They are the assembled matrices entry for entry, their diagonal stays in
-    the pattern, their products are bitwise those of the full pattern (each row summed in the same
-    order), and they hold fewer entries: the solid's mass couples no two components, and G about z
-    only x with y."""
+    which couples every component of a node with every other (models/fem.py `_assembled_once`).  They
+    are the assembled matrices entry for entry, their diagonal stays in the pattern, their products are
+    bitwise those of the full pattern (each row summed in the same order), and they hold fewer entries:
+    the solid's mass couples no two components, and G about z only x with y."""
     from rotblade.registry import build
     solid = case == "solid"
     sc = parse(paper_scene(rotation={"speed_fractions": [0.0, 1.0]},
