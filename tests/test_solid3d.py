@@ -98,14 +98,14 @@ def test_no_coriolis_builds_no_gyroscopic_term_and_uses_eps():
         if label == "eps":
             assert G is None
             assert "gyroscopic" not in m.compiled and "gyroscopic" not in m.assembled
-            ms = solve_modes(K, M, G, nmodes=6)
+            ms = solve_modes(K, M, G, nmodes=6, stiffness_quadratic=m.stiffness_quadratic)
             assert ms.solver == "EPS"
         else:
             assert G.norm() > 0.0                     # the full scene does have Coriolis (323 here)
             G0 = G.duplicate()
             G0.zeroEntries()
             assert G0.norm() == 0.0
-            ms = solve_modes(K, M, G0, nmodes=6)
+            ms = solve_modes(K, M, G0, nmodes=6, stiffness_quadratic=m.stiffness_quadratic)
             assert ms.solver == "PEP"
         freqs[label] = [mo.frequency_rad_s for mo in ms.modes]
     for (A, B) in ((ops["full"][0], ops["eps"][0]), (ops["full"][2], ops["eps"][2])):
@@ -116,8 +116,11 @@ def test_no_coriolis_builds_no_gyroscopic_term_and_uses_eps():
         # residual kernels are generated separately, so the two Newton solves, each through MUMPS,
         # reach the equilibrium along round-off-different paths); the bound is 3× the largest
         assert D.norm() <= 2e-14 * A.norm()
-    # measured 3.6e-10 and 1.3e-9 (two equilibria within the SNES tolerance): the EPS and PEP
-    # tolerances (1e-10) after the Rayleigh refinement
+    # both solves refined as the models' own (stiffness_quadratic: vᵀKv as an energy integral, free of
+    # the cancellation that amplifies K's round-off by ‖K‖/(ω²‖M‖) ~ 1e7 on this thin blade; without it
+    # the two differed by 3.6e-10 to 4.0e-9, once above this bound in a Debian 13 suite run): measured
+    # 2.5e-12 (Debian 12) and 3.7e-12 (Debian 13).  The bound is the two equilibria's own agreement,
+    # each converged only to ‖R‖ ≤ 1e-9‖R(0)‖ (solvers/equilibrium.py), times 3
     np.testing.assert_allclose(freqs["full"], freqs["eps"], rtol=3e-9)
 
 
