@@ -245,13 +245,19 @@ def _petsc_types_ok(petsc_args):
     (-st_pc_type nonsense): bad input, refused before anything is computed.  Checked: the command line's
     options and those PETSc read at start-up (the PETSC_OPTIONS variable, a .petscrc file)."""
     from petsc4py import PETSc
+    from rotblade.solvers.eigen import SYMMETRIC_ONLY, nonsymmetric_shift_conflicts
     from rotblade.solvers.options import command_line_options, invalid_types
     with command_line_options(petsc_args) as given:
         bad = invalid_types(sorted(PETSc.Options().getAll()))     # the command line's `given` among them
+        conflicts = nonsymmetric_shift_conflicts()
+    where = lambda name: "" if name in given else " (from PETSC_OPTIONS or a PETSc options file)"  # noqa: E731
     for name, value, what, allowed in bad if _rank0() else ():
-        where = "" if name in given else " (from PETSC_OPTIONS or a PETSc options file)"
-        _error(f"PETSc option -{name} {value}{where}: not a {what}; one of {', '.join(allowed)}")
-    return not bad
+        _error(f"PETSc option -{name} {value}{where(name)}: not a {what}; one of {', '.join(allowed)}")
+    for name, value, target in conflicts if _rank0() else ():
+        _error(f"PETSc option -{name} {value}{where(name)}: needs a symmetric matrix, and with -pep_target "
+               f"{target} the shift-and-invert factors P(σ) = K + σG + σ²M, which the Coriolis matrix makes "
+               f"non-symmetric; use {SYMMETRIC_ONLY[name][1]} (the default there) or -pep_target 0")
+    return not bad and not conflicts
 
 
 def warn_unused(names):

@@ -342,7 +342,58 @@ def _sort(modes):
     return modes
 
 
+#: solvers that need a symmetric matrix, and what replaces them where it is not: the PEP's
+#: shift-and-invert factors P(σ) = K + σG + σ²M, which the skew Coriolis matrix G makes non-symmetric
+#: for a target σ ≠ 0.  An LDLᵀ of it reads one triangle only (MUMPS sym = 2): the spectral transformation
+#: inverts another matrix, and TOAR returned the solid's lag 1 6.5e-4 off with a real part of
+#: 9.4e-4 |λ| (flutter that is not there) behind a backward error of 6e-11.
+SYMMETRIC_ONLY = {"st_pc_type": (("cholesky", "icc"), "lu"), "st_ksp_type": (("cg", "minres", "symmlq"), "gmres")}
+
+
+def _nonzero_shift(value):
+    try:
+        return float(value) != 0.0
+    except (TypeError, ValueError):
+        return False
+
+
+def _pep_shift_is_nonsymmetric(defaults):
+    """Whether the PEP's options (the database over `defaults`) shift-and-invert about a σ ≠ 0."""
+    opts = PETSc.Options()
+    get = lambda key: opts.getString(key, None) if opts.hasName(key) else defaults.get(key)  # noqa: E731
+    return _nonzero_shift(get("pep_target")) and get("st_type") == "sinvert"
+
+
+def nonsymmetric_shift_conflicts():
+    """(option, value, target) for each symmetric-only solver the options database itself asks for
+    (-st_pc_type cholesky, -st_ksp_type cg) together with a PEP target σ ≠ 0, whose P(σ) is not
+    symmetric: bad input, refused before anything is computed (rotblade/cli.py)."""
+    given = PETSc.Options().getAll()
+    if not (_nonzero_shift(given.get("pep_target")) and given.get("st_type", "sinvert") == "sinvert"):
+        return []
+    return [(key, given[key], given["pep_target"]) for key, (symmetric, _) in SYMMETRIC_ONLY.items()
+            if given.get(key) in symmetric]
+
+
+def _pep_defaults(options):
+    """PEP_DEFAULTS under the model's `options`; about a target σ ≠ 0 their symmetric-only solvers (the
+    UFL models' LDLᵀ or CG, for the symmetric P(0) = K) give way to the general ones (SYMMETRIC_ONLY)."""
+    defaults = {**PEP_DEFAULTS, **options}
+    if _pep_shift_is_nonsymmetric(defaults):
+        for key, (symmetric, general) in SYMMETRIC_ONLY.items():
+            if defaults.get(key) in symmetric:
+                defaults[key] = general
+    return defaults
+
+
 def _solve_pep(K, G, M, nmodes, slepc_errors, st_ksp=None, options={}):
+    defaults = _pep_defaults(options)
+    opts = PETSc.Options()
+    asked = [f"-{key} {opts.getString(key)}" for key, (symmetric, _) in SYMMETRIC_ONLY.items()
+             if opts.hasName(key) and opts.getString(key) in symmetric]
+    if asked and _pep_shift_is_nonsymmetric(defaults):     # a library caller's options (the CLI refuses them)
+        raise EigenSolveError(f"SLEPc PEP: {', '.join(asked)} needs a symmetric matrix, and P(σ) = K + σG + σ²M "
+                              "is not symmetric about the target σ ≠ 0")
     pep = SLEPc.PEP().create(K.getComm())
     pep.setOperators([K, G, M])
     # eigenvalues come in pairs ±iω (and conjugates): ask for both members of each pair
@@ -350,7 +401,7 @@ def _solve_pep(K, G, M, nmodes, slepc_errors, st_ksp=None, options={}):
     # TOAR restarts stall on the gyroscopic problem with SLEPc's default basis size
     # (≈ 2 nev): up to 221 restarts over the paper blade's speeds (docs/physics.md); 2 nev + 12 needs one.
     pep.setDimensions(nev, 2 * nev + 12)
-    effective, reason, nconv, its = _configure_and_solve(pep, "PEP", {**PEP_DEFAULTS, **options}, st_ksp)
+    effective, reason, nconv, its = _configure_and_solve(pep, "PEP", defaults, st_ksp)
     xr, xi = K.createVecs()
     modes = []
     for i in range(nconv):

@@ -106,6 +106,15 @@ FAULT_CASES = [
     ("petsc-option-bad-type-environment", {"scene": {"model": GEBT + SOLID}, "env": {"PETSC_OPTIONS": "-st_pc_type lux"}},
      2, "an unknown type in the PETSC_OPTIONS variable, which PETSc reads at start-up: refused up front too",
      "PETSc option -st_pc_type lux (from PETSC_OPTIONS or a PETSc options file): not a PC type"),
+    ("petsc-option-symmetric-solver-nonzero-shift", {"scene": {"model": GEBT + SOLID},
+                                                     "args": ["-pep_target", "10", "-st_pc_type", "cholesky"]}, 2,
+     "an LDLᵀ asked for the PEP's shift-and-invert about σ ≠ 0, where P(σ) = K + σG + σ²M is not symmetric: "
+     "refused up front (it would invert another matrix and report flutter that is not there)",
+     "PETSc option -st_pc_type cholesky: needs a symmetric matrix, and with -pep_target 10 the shift-and-invert"),
+    ("petsc-option-cg-nonzero-shift-environment", {"scene": {"model": GEBT + SOLID},
+                                                   "env": {"PETSC_OPTIONS": "-pep_target 5 -st_ksp_type cg"}}, 2,
+     "CG asked for the same non-symmetric solve, in the PETSC_OPTIONS variable", "PETSc option -st_ksp_type cg "
+     "(from PETSC_OPTIONS or a PETSc options file): needs a symmetric matrix, and with -pep_target 5"),
     # -- the Campbell diagram: user text is text, a plot never changes the status of results
     ("title-mathtext", {"scene": {"title": "$\\frac$"}, "files": ["out/campbell.png"]}, 0,
      "a title that is bad mathtext is drawn as it is written", ""),

@@ -9,6 +9,7 @@ from petsc4py import PETSc
 from rotblade.examples import OMEGA0, paper_scene
 from rotblade.models.solid3d import Solid3D
 from rotblade.scene import parse
+from rotblade.solvers.eigen import EigenSolveError
 from rotblade.solvers.options import command_line_options
 from rotblade.study import SpeedSolver
 
@@ -157,3 +158,39 @@ def test_the_symmetric_factorisation_gives_the_frequencies_of_the_lu(coriolis):
     for (a, na, _, ea), (b, nb, _, eb) in zip(ldlt, lu):
         np.testing.assert_allclose(a, b, rtol=1e-10, atol=0)
         assert list(na) == list(nb) and ea < 1e-9 and eb < 1e-9
+
+
+@pytest.mark.parametrize("target", ["10", "-30"])
+def test_a_nonzero_pep_target_factors_by_lu_and_finds_the_modes_of_the_default_path(target):
+    """About a target σ ≠ 0 the PEP's shift-and-invert factors P(σ) = K + σG + σ²M, which the skew Coriolis
+    matrix makes non-symmetric: the model's LDLᵀ default (right for P(0) = K) gives way to LU
+    (solvers/eigen.py SYMMETRIC_ONLY).  With the LDLᵀ kept, TOAR returned lag 1 6.5e-4 off and real parts
+    of 9.4e-4 |λ| (flagged flutter, absent) behind backward errors of 6e-11; with LU the frequencies are the
+    default path's to 4.4e-12 and the real parts round-off (≤ 4.2e-13 |λ|), measured at Ω = ω0."""
+    default = _speed([])
+    shifted = _speed(["-pep_target", target])
+    assert shifted.solver["options"]["st_pc_type"] == "lu"
+    np.testing.assert_allclose([m.frequency_rad_s for m in shifted.modes],
+                               [m.frequency_rad_s for m in default.modes], rtol=1e-10, atol=0)
+    assert max(abs(m.real_part) / abs(m.eigenvalue) for m in shifted.modes) < 1e-11
+    assert not any(m.flagged for m in shifted.modes)
+
+
+def test_an_explicit_ldlt_about_a_nonzero_pep_target_is_an_error_not_another_matrix():
+    """The same LDLᵀ asked for explicitly (a library caller's options; the CLI refuses it up front, exit 2,
+    tests/test_faults.py) is an EigenSolveError naming the option, not modes of a symmetrised P(σ)."""
+    with pytest.raises(EigenSolveError, match="-st_pc_type cholesky needs a symmetric matrix"):
+        _speed(["-pep_target", "10", "-st_pc_type", "cholesky"])
+
+
+def _speed(options, resolution=(20, 2, 1)):
+    """The modes of the paper's solid (Q2, Coriolis) at ω0 from rest, under the PETSc `options`."""
+    sc = parse(paper_scene(rotation={"speed_fractions": [1.0]}))
+    with command_line_options(options):
+        m = Solid3D(sc.blade, sc.material, sc.rotation, sc.effects, degree=2, resolution=resolution,
+                    comm=MPI.COMM_WORLD)
+        solver = SpeedSolver(m, 6)
+        try:
+            return solver.solve(OMEGA0, None)
+        finally:
+            solver.close()
