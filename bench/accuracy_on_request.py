@@ -285,12 +285,9 @@ def markdown(results, machine):
 
 
 def provenance():
-    """The commit and date of this run (the working tree's HEAD; "+" if it has uncommitted changes)."""
-    import subprocess
-    git = lambda *a: subprocess.run(["git", "-C", str(ROOT), *a], capture_output=True, text=True).stdout.strip()
-    dirty = "+" if git("status", "--porcelain", "--untracked-files=no") else ""
-    return {"commit": git("rev-parse", "--short", "HEAD") + dirty,
-            "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}
+    """The commit (bench/machine.py) and date of this run."""
+    from machine import commit
+    return {"commit": commit(), "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}
 
 
 def previous_provenance(path):

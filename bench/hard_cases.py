@@ -6,8 +6,9 @@ docs/hard-cases.md.
 import argparse
 import json
 import os
-import platform
 from pathlib import Path
+
+from machine import busy_since_boot, conditions, others_share          # bench/machine.py
 
 HERE = Path(__file__).resolve().parent
 
@@ -19,6 +20,7 @@ def main():
     out = Path(ap.parse_args().out)
     plate = {"name": "plate", "type": "plate", "degree": 2, "resolution": [80, 4]}
     ancf80 = [dict(m, resolution=80) for m in hc.BEAMS[1:]]
+    load0, mark = os.getloadavg()[0], busy_since_boot()
     rows = []
     rows += hc.omega_to_zero(hc.ALL + [plate])
     rows += hc.spinning_cable(hc.ALL + [plate])
@@ -36,8 +38,8 @@ def main():
     out.mkdir(parents=True, exist_ok=True)
     (out / "hard_cases.json").write_text(json.dumps(rows, indent=1, default=str))
     fmt = lambda e: "—" if e is None else f"{e:.1e}"
-    lines = [f"Machine: {platform.machine()}, {os.cpu_count()} cores.  `error`: deviation from the reference "
-             "(relative); time: per model and case.", "",
+    lines = [f"Conditions: {conditions(load0, os.getloadavg()[0], others_share(mark))}  `error`: deviation from the reference "
+             "(relative); time: the wall seconds of the case's study per model (set-ups included).", "",
              "| case | model | result | error | reference | time [s] |", "|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {r['case']} | {r['model']} | {r['result']} | {fmt(r['error'])} | {r['reference']} | "

@@ -36,7 +36,6 @@ for _k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import argparse                                                      # noqa: E402
 import json                                                          # noqa: E402
-import platform                                                      # noqa: E402
 import subprocess                                                    # noqa: E402
 import sys                                                           # noqa: E402
 import tempfile                                                      # noqa: E402
@@ -45,7 +44,7 @@ from pathlib import Path                                             # noqa: E40
 
 import numpy as np                                                   # noqa: E402
 
-from machine import commit, cpu_name                                 # noqa: E402  (bench/machine.py)
+from machine import conditions                                      # noqa: E402  (bench/machine.py)
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
@@ -59,16 +58,6 @@ PYBMODES_SWEEP = (5, 10, 20, 40)
 PYBMODES_CONVERGED = 320
 GEBT_CASES = ((2, 3), (3, 3), (2, 4), (4, 3))      # (elements, degree); (4, 3) is the paper's 72 DOFs
 GEBT_CONVERGED = (64, 4)
-
-
-# -- machine and conditions ------------------------------------------------------------------
-def conditions(load_before, load_after):
-    """One sentence: the machine and whether it was quiet (1-minute load below 0.5 before and after)."""
-    quiet = max(load_before, load_after) < 0.5
-    return (f"{platform.platform()}, {cpu_name()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
-            f"numpy {np.__version__}; commit {commit()}; 1-min load {load_before:.2f} before, {load_after:.2f} after: "
-            + ("**quiet**." if quiet else "**loaded** (other jobs shared the 2 cores; absolute times are upper "
-                                          "bounds, the same-round ratios are the figures to quote)."))
 
 
 # -- pyBModes worker ---------------------------------------------------------------------------

@@ -48,6 +48,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(HERE))
 import peers                                                         # noqa: E402
+from machine import conditions                                      # noqa: E402  (bench/machine.py)
 
 QUIET_YARDSTICK_MS = 3.0      # pyBModes 10 el., one speed, on the quiet machine of the table (commit 11cc754)
 SKIP_SECONDS = 180            # a row whose work takes longer (on a quiet machine) is not run: the largest solid
@@ -612,7 +613,7 @@ def main(argv=None):
     out.mkdir(parents=True, exist_ok=True)
     R["skipped"] = skipped
     if args.only:
-        R["partial"] = {"rows": list(args.only), "conditions": peers.conditions(load0, os.getloadavg()[0])}
+        R["partial"] = {"rows": list(args.only), "conditions": conditions(load0, os.getloadavg()[0])}
         R = {**kept, **R}
     if (out / "solid3d_large.json").exists():          # bench/solid3d_large.py's measurement (its own run)
         R["large"] = json.loads((out / "solid3d_large.json").read_text())
