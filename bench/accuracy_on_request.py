@@ -239,7 +239,8 @@ def markdown(results, machine):
         f"lies below the estimate.  Safety factor {accuracy.SAFETY_FACTOR} where two successive observed rates "
         f"agree within {accuracy.RATE_AGREEMENT:.0%}, else {accuracy.SAFETY_FACTOR_UNPROVEN:g}; refinement ratio "
         f"{accuracy.REFINEMENT_RATIO}; pilot speeds the lowest and highest.  "
-        f"Time: choosing (the ladder's rungs at the pilot speeds) and the study at the chosen rung; {machine}.",
+        f"Time: choosing (the ladder's rungs at the pilot speeds) and the study at the chosen rung; {machine}.  "
+        "Each case below says when it was computed.",
         "",
         (f"**True error ≤ estimate in {k} of {n} cases ({100.0 * k / n:.1f} %)**; counting each model, "
          f"rung, speed and mode once (several requests choosing the same rung): {kd} of {nd} "
@@ -309,9 +310,9 @@ def main(argv=None):
                     help="case name(s) or prefixes (tapered: tapered-gebt, tapered-solid3d) to run and merge "
                          "into the stored results (default: all)")
     args = ap.parse_args(argv)
-    import platform
-    machine = (f"{platform.machine()}, {__import__('os').cpu_count()} cores, shared with other jobs "
-               "(times are upper bounds)")
+    import os
+    from machine import busy_since_boot, conditions, others_share
+    load0, mark = os.getloadavg()[0], busy_since_boot()
     here = provenance()
     results = []
     for name, blade, raw, reference, ref_arg, *acc in cases():
@@ -333,6 +334,8 @@ def main(argv=None):
         order = [c[0] for c in cases()]
         results = sorted(kept + results, key=lambda r: order.index(r["name"]) if r["name"] in order else len(order))
     path.write_text(json.dumps(results, indent=1, default=float))
+    machine = (f"the cases of the latest run ({here['commit']}, {here['date']}): "
+               + conditions(load0, os.getloadavg()[0], others_share(mark)).rstrip("."))
     md = markdown(results, machine)
     (out / "accuracy_on_request.md").write_text(md + "\n")
     print(md)
