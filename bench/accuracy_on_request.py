@@ -323,6 +323,8 @@ def main(argv=None):
         res["computed"] = dict(here, seconds=time.perf_counter() - t0)
         print(f"{name}: {res['computed']['seconds']:.1f} s", file=sys.stderr, flush=True)
         results.append(res)
+    machine = (f"the cases of the latest run ({here['commit']}, {here['date']}): "     # before a file is written
+               + conditions(load0, os.getloadavg()[0], others_share(mark)).rstrip("."))
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     path = out / "accuracy_on_request.json"
@@ -334,8 +336,6 @@ def main(argv=None):
         order = [c[0] for c in cases()]
         results = sorted(kept + results, key=lambda r: order.index(r["name"]) if r["name"] in order else len(order))
     path.write_text(json.dumps(results, indent=1, default=float))
-    machine = (f"the cases of the latest run ({here['commit']}, {here['date']}): "
-               + conditions(load0, os.getloadavg()[0], others_share(mark)).rstrip("."))
     md = markdown(results, machine)
     (out / "accuracy_on_request.md").write_text(md + "\n")
     print(md)
