@@ -17,7 +17,6 @@ refusal.  Writes accuracy_tapered.md, .json and .png (error against time, log-lo
 import argparse
 import json
 import os
-import platform
 import subprocess
 import sys
 import time
@@ -124,7 +123,8 @@ def main(argv=None):
         print(json.dumps(measure(json.loads(a.one))))
         return 0
     out = Path(a.out)
-    t_all = time.perf_counter()
+    from machine import busy_since_boot, conditions, others_share
+    t_all, load0, mark = time.perf_counter(), os.getloadavg()[0], busy_since_boot()
     refs = {}
     for twist in (TWIST, 0.0):
         for res, deg in (REFERENCE, CHECK):
@@ -144,6 +144,7 @@ def main(argv=None):
               + " ".join(f"{e:.1e}" for es in row["err"] for e in es), flush=True)
     refusals = {t: refusal(t) for t in REFUSING}
     total = time.perf_counter() - t_all
+    machine = conditions(load0, os.getloadavg()[0], others_share(mark)).rstrip(".")   # before a file is written
     doc = {"twist_deg": TWIST, "alpha": [0.0, ALPHA0], "modes": N, "taper": TAPER, "slenderness": SLENDERNESS,
            "reference": {f"{tw:g}": {"reference": refs[(tw, tuple(REFERENCE[0]), REFERENCE[1])],
                                       "check": refs[(tw, tuple(CHECK[0]), CHECK[1])]} for tw in (TWIST, 0.0)},
@@ -151,8 +152,6 @@ def main(argv=None):
            "cached": sum(1 for r in rows + [r for r in refs.values() if r] if r.get("cached"))}
     out.mkdir(parents=True, exist_ok=True)
     (out / "accuracy_tapered.json").write_text(json.dumps(doc, indent=1))
-    machine = (f"{platform.machine()}, {os.cpu_count()} cores, shared with other jobs while measured "
-               "(every time an upper bound)")
     ref_lbl = f"Q{REFERENCE[1]} {'x'.join(map(str, REFERENCE[0]))}"
     chk_lbl = f"Q{CHECK[1]} {'x'.join(map(str, CHECK[0]))}"
     cols = [f"m{i + 1} α=0" for i in range(N)] + [f"m{i + 1} α={ALPHA0:g}" for i in range(N)]
@@ -162,7 +161,7 @@ def main(argv=None):
              f"the same blade without twist (the ANCF types take taper only), against the solid {ref_lbl} of "
              f"that blade.  Time: setting the model up (mesh; GEBT: its sections' properties) and both speeds, "
              f"each case in a fresh process, best of two where the first took < 10 s (the first then "
-             f"includes JIT); machine: {machine}.  Whole bench {total:.0f} s"
+             f"includes JIT); {machine}.  Whole bench {total:.0f} s"
              + (f" ({doc['cached']} cases read back from an earlier run's --cache)" if doc["cached"] else "")
              + (f"; failed (not in the table): {', '.join(failed)}" if failed else "") + ".  "
              "From `bench/accuracy_tapered.py`.", ""]
@@ -207,7 +206,7 @@ def main(argv=None):
         fr = pareto([dict(r, err=r["worst"]) for r in sub], "w")
         ax.loglog([r["seconds"] for r in fr], [max(r["worst"]["w"], 1e-9) for r in fr], "k--", lw=0.8,
                   label="Pareto front")
-        ax.set_xlabel("wall time, 2 speeds [s] (loaded machine: upper bounds)")
+        ax.set_xlabel("wall time, 2 speeds [s]")
         ax.set_title(f"pretwist {twist:g}°, worst of {N} modes at α = 0 and {ALPHA0:g}")
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8, loc="upper right")
