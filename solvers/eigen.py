@@ -346,7 +346,9 @@ def _sort(modes):
 #: shift-and-invert factors P(σ) = K + σG + σ²M, which the skew Coriolis matrix G makes non-symmetric
 #: for a target σ ≠ 0.  An LDLᵀ of it reads one triangle only (MUMPS sym = 2): the spectral transformation
 #: inverts another matrix, and TOAR returned the solid's lag 1 6.5e-4 off with a real part of
-#: 9.4e-4 |λ| (flutter that is not there) behind a backward error of 6e-11.
+#: 9.4e-4 |λ| (flutter that is not there) behind a backward error of 6e-11.  The LU replaces the LDLᵀ
+#: exactly; a Krylov method has no such replacement (GMRES + GAMG, the AMG path's CG swapped, reached
+#: no 1e-10 in 20 000 iterations on the paper's solid, Q2 20×2×1, σ = 10): that is refused.
 SYMMETRIC_ONLY = {"st_pc_type": (("cholesky", "icc"), "lu"), "st_ksp_type": (("cg", "minres", "symmlq"), "gmres")}
 
 
@@ -376,13 +378,18 @@ def nonsymmetric_shift_conflicts():
 
 
 def _pep_defaults(options):
-    """PEP_DEFAULTS under the model's `options`; about a target σ ≠ 0 their symmetric-only solvers (the
-    UFL models' LDLᵀ or CG, for the symmetric P(0) = K) give way to the general ones (SYMMETRIC_ONLY)."""
+    """PEP_DEFAULTS under the model's `options`; about a target σ ≠ 0 the UFL models' LDLᵀ (for the symmetric
+    P(0) = K) gives way to the LU, and their AMG path's CG is an EigenSolveError (SYMMETRIC_ONLY)."""
     defaults = {**PEP_DEFAULTS, **options}
     if _pep_shift_is_nonsymmetric(defaults):
-        for key, (symmetric, general) in SYMMETRIC_ONLY.items():
-            if defaults.get(key) in symmetric:
-                defaults[key] = general
+        if defaults.get("st_pc_type") in SYMMETRIC_ONLY["st_pc_type"][0]:
+            defaults["st_pc_type"] = SYMMETRIC_ONLY["st_pc_type"][1]
+        if defaults.get("st_ksp_type") in SYMMETRIC_ONLY["st_ksp_type"][0] and not PETSc.Options().hasName("st_ksp_type"):
+            raise EigenSolveError(
+                f"SLEPc PEP: the model solves its shift-and-invert by {defaults['st_ksp_type'].upper()} (the AMG path), "
+                "which needs the symmetric P(0) = K; about the target σ ≠ 0, P(σ) = K + σG + σ²M is not "
+                "symmetric: use linear_solver = \"direct\" (LU) or -pep_target 0 (-st_ksp_type gmres tries "
+                "GMRES, which reached no 1e-10 in 20 000 iterations on the paper's solid)")
     return defaults
 
 

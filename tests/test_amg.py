@@ -56,3 +56,15 @@ def test_bad_linear_solver_is_one_line_exit_2(tmp_path):
 @pytest.mark.mpi
 def test_amg_path_mpi_two_ranks_equal_serial(tmp_path):
     assert_mpi_equals_serial(tmp_path, _scene("amg"), rtol=1e-7)
+
+
+def test_a_nonzero_pep_target_on_the_amg_path_fails_at_once_naming_the_remedy():
+    """About σ ≠ 0 the PEP's P(σ) = K + σG + σ²M is not symmetric and the AMG path's CG does not apply
+    (GMRES + GAMG reached no 1e-10 in 20 000 iterations on the paper's solid): the moving speed fails with
+    an EigenSolveError naming the remedy, before any inner solve, not after minutes of iterations."""
+    from rotblade.solvers.options import command_line_options
+    with command_line_options(["-pep_target", "10"]):
+        study = run_study(_scene("amg"))
+    speeds = study.runs[0].speeds
+    assert speeds[0].modes and not speeds[0].error          # Ω = 0: no Coriolis, the EPS
+    assert 'use linear_solver = "direct"' in speeds[1].error and "not symmetric" in speeds[1].error
