@@ -44,7 +44,7 @@ from pathlib import Path                                             # noqa: E40
 
 import numpy as np                                                   # noqa: E402
 
-from machine import conditions                                      # noqa: E402  (bench/machine.py)
+from machine import QUIET_OTHERS, busy_since_boot, conditions, others_share  # noqa: E402  (bench/machine.py)
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
@@ -219,7 +219,7 @@ def measure(repeats=21, warmup=2, log=print):
     references and the conditions.  bench/performance.py calls this for its same-run figures."""
     from rotblade.models.beams import paper
     blade = dict(paper.BLADE)
-    load0 = os.getloadavg()[0]
+    load0, mark = os.getloadavg()[0], busy_since_boot()
     worker = PyBModes()
     try:
         with tempfile.TemporaryDirectory(prefix="rotblade-peers-") as d:
@@ -254,7 +254,7 @@ def measure(repeats=21, warmup=2, log=print):
             warm = warm_blocks(main, [i for i in others if hasattr(i, "warm")])
     finally:
         worker.close()
-    load1 = os.getloadavg()[0]
+    load1, others = os.getloadavg()[0], others_share(mark)       # the worker waited for: its CPU is ours
     rows = []
     for i in items:
         ss = samples[id(i)]
@@ -293,8 +293,8 @@ def measure(repeats=21, warmup=2, log=print):
     return {"rows": rows, "reference": {f"{k[0]}|coriolis={k[1]}|omega={k[2]}": [float(x) for x in v]
                                         for k, v in ref.items()},
             "pybmodes_version": worker.version, "pybmodes_numpy": worker.numpy,
-            "repeats": repeats, "warmup": warmup, "conditions": conditions(load0, load1),
-            "loaded": max(load0, load1) >= 0.5, "load": [load0, load1], "main": main.name}
+            "repeats": repeats, "warmup": warmup, "conditions": conditions(load0, load1, others),
+            "loaded": others > QUIET_OTHERS, "load": [load0, load1], "others_share": others, "main": main.name}
 
 
 def warm_blocks(main, items, rounds=5, calls=WARM_CALLS):

@@ -48,7 +48,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(HERE))
 import peers                                                         # noqa: E402
-from machine import conditions                                      # noqa: E402  (bench/machine.py)
+from machine import busy_since_boot, conditions, others_share      # noqa: E402  (bench/machine.py)
 
 QUIET_YARDSTICK_MS = 3.0      # pyBModes 10 el., one speed, on the quiet machine of the table (commit 11cc754)
 SKIP_SECONDS = 180            # a row whose work takes longer (on a quiet machine) is not run: the largest solid
@@ -340,7 +340,7 @@ def page(P, R):
         *([f"Updated in part: the rows of {', '.join(R['partial']['rows'])} were measured again "
            f"({R['partial']['conditions']}); the others, and the conditions above, are those of the earlier run.", ""]
           if R.get("partial") else []),
-        "| target | measured today (loaded) | | what remains (measured breakdown) |",
+        f"| target | measured today ({'loaded' if P.get('loaded') else 'quiet'}) | | what remains (measured breakdown) |",
         "|---|---|---|---|"]
     # 1. GEBT vs pyBModes, full physics
     def warm(r):
@@ -560,7 +560,7 @@ def main(argv=None):
             doc["rest"]["large"] = json.loads((out / "solid3d_large.json").read_text())
         (out / "performance.md").write_text(page(doc["peers"], doc["rest"]) + "\n")
         return 0
-    kept, load0 = {}, os.getloadavg()[0]
+    kept, load0, mark = {}, os.getloadavg()[0], busy_since_boot()
     if args.only:
         previous = json.loads((out / "performance.json").read_text())
         args.skip = [k for k in ("tables", "demo", "solid", "profile") if k not in args.only]
@@ -613,7 +613,7 @@ def main(argv=None):
     out.mkdir(parents=True, exist_ok=True)
     R["skipped"] = skipped
     if args.only:
-        R["partial"] = {"rows": list(args.only), "conditions": conditions(load0, os.getloadavg()[0])}
+        R["partial"] = {"rows": list(args.only), "conditions": conditions(load0, os.getloadavg()[0], others_share(mark))}
         R = {**kept, **R}
     if (out / "solid3d_large.json").exists():          # bench/solid3d_large.py's measurement (its own run)
         R["large"] = json.loads((out / "solid3d_large.json").read_text())
