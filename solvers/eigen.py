@@ -79,6 +79,7 @@ class Mode:
     vector: Optional[np.ndarray]  # owned part of the (complex) eigenvector; None once no longer needed
     backward_error: float
     condition: float = 0.0      # ε‖K‖/(|λ|²‖M‖): estimated relative error of the eigenvector
+    error_bound: float = 0.0    # η κ(λ): first-order bound on |δλ|/|λ| from the backward error (rayleigh_refine)
     number: int = 0             # 1, 2, … in ascending frequency at its speed
     label: str = ""             # the Family with the largest energy share (models/labels.py)
     label_share: float = 0.0
@@ -203,6 +204,7 @@ def solve_modes(K, M, G=None, nmodes=6, stiffness_quadratic=None, refine=True, m
     if refine:
         rayleigh_refine(result, K, G, M, stiffness_quadratic)
     _check(result.modes, "SLEPc " + result.solver)
+    _check_instability_resolved(result.modes, "SLEPc " + result.solver)
     _check_condition(result.modes, K, M, "SLEPc " + result.solver)
     result.seconds = time.perf_counter() - t0
     return result
@@ -260,6 +262,22 @@ def _check(modes, solver):
         raise EigenSolveError(
             f"{solver}: {len(bad)} of {len(modes)} eigenpairs have a backward error above "
             f"{BACKWARD_ERROR_LIMIT:g} (worst {max(m.backward_error for m in bad):.2e}): not eigenpairs")
+
+
+def _check_instability_resolved(modes, solver):
+    """A mode reported unstable must have a real part above what the pair's own accuracy allows: the
+    first-order bound η κ(λ) |λ| on the eigenvalue's error (rayleigh_refine).  Below it, the real part
+    may be the solver's error alone — as when an LDLᵀ of the non-symmetric P(σ) returned lag 1 with
+    Re λ = 2.5e-4 |λ| under a bound of ~0.3 |λ| (backward error 1e-11): flutter that was not there.  A
+    correct solve's bound is ~1e-6 |λ| (the paper's solid), so a divergence or flutter of a blade passes."""
+    bad = [m for m in modes if m.flagged and m.error_bound > 0 and abs(m.real_part) <= m.error_bound * abs(m.eigenvalue)]
+    if bad:
+        m = max(bad, key=lambda m: m.error_bound)
+        raise EigenSolveError(
+            f"{solver}: {len(bad)} eigenpair(s) with a real part within the solver's own error, so their "
+            f"stability is not determined (worst: ω = {m.frequency_rad_s:.6g} rad/s, Re λ = {m.real_part:.3g} 1/s "
+            f"= {abs(m.real_part) / abs(m.eigenvalue):.1e} |λ|, first-order error bound {m.error_bound:.1e} |λ| "
+            f"from its backward error {m.backward_error:.1e})")
 
 
 def _shares_factor(effective, st):
@@ -502,7 +520,13 @@ def rayleigh_refine(modeset, K, G, M, stiffness_quadratic=None):
         res2[i] = np.vdot(re, re) + np.vdot(im, im)
     res2 = total(res2)
     for i, mode in enumerate(modes):
-        mode.backward_error = backward_error(np.sqrt(res2[i]), mode.eigenvalue,
-                                             np.sqrt(xx[2 * i] + xx[2 * i + 1]), norms)
+        lam, x2 = mode.eigenvalue, xx[2 * i] + xx[2 * i + 1]
+        mode.backward_error = backward_error(np.sqrt(res2[i]), lam, np.sqrt(x2), norms)
+        # |δλ| ≤ η (‖K‖ + |λ|‖G‖ + |λ|²‖M‖) ‖x‖² / |xᴴP′(λ)x|, P′ = G + 2λM, the left eigenvector x
+        # (Tisseur 2000; exact for λ on the imaginary axis, where Q(iω) is Hermitian): xᴴGx = 2i aᵀGb
+        slope = abs(2j * (xgx[i] if G is not None else 0.0) + 2.0 * lam * (xmx[2 * i] + xmx[2 * i + 1]))
+        weight = norms[0] + abs(lam) * norms[1] + abs(lam) ** 2 * norms[2]
+        mode.error_bound = (float(mode.backward_error * weight * x2 / (slope * abs(lam)))
+                            if slope > 0 and lam != 0 else float("inf"))
     _sort(modeset.modes)
     return modeset
