@@ -79,12 +79,12 @@ class Mode:
     vector: Optional[np.ndarray]  # owned part of the (complex) eigenvector; None once no longer needed
     backward_error: float
     condition: float = 0.0      # ε‖K‖/(|λ|²‖M‖): estimated relative error of the eigenvector
-    error_bound: float = 0.0    # η κ(λ): first-order bound on |δλ|/|λ| from the backward error (rayleigh_refine)
     number: int = 0             # 1, 2, … in ascending frequency at its speed
     label: str = ""             # the Family with the largest energy share (models/labels.py)
     label_share: float = 0.0
     energy_shares: dict = field(default_factory=dict)
     signature: Optional[np.ndarray] = field(default=None, repr=False)   # for tracking (solvers/sweep.py)
+    error_bound: float = 0.0    # η κ(λ): first-order bound on |δλ|/|λ| from the backward error (rayleigh_refine)
 
     @property
     def frequency_rad_s(self):
@@ -204,8 +204,8 @@ def solve_modes(K, M, G=None, nmodes=6, stiffness_quadratic=None, refine=True, m
     if refine:
         rayleigh_refine(result, K, G, M, stiffness_quadratic)
     _check(result.modes, "SLEPc " + result.solver)
+    _check_condition(result.modes, K, M, "SLEPc " + result.solver)        # the more specific diagnosis first
     _check_instability_resolved(result.modes, "SLEPc " + result.solver)
-    _check_condition(result.modes, K, M, "SLEPc " + result.solver)
     result.seconds = time.perf_counter() - t0
     return result
 
