@@ -384,15 +384,16 @@ def _pep_shift_is_nonsymmetric(defaults):
     return _nonzero_shift(get("pep_target")) and get("st_type") == "sinvert"
 
 
-def nonsymmetric_shift_conflicts():
+def nonsymmetric_shift_conflicts(defaults=PEP_DEFAULTS):
     """(option, value, target) for each symmetric-only solver the options database itself asks for
-    (-st_pc_type cholesky, -st_ksp_type cg) together with a PEP target σ ≠ 0, whose P(σ) is not
-    symmetric: bad input, refused before anything is computed (rotblade/cli.py)."""
-    given = PETSc.Options().getAll()
-    if not (_nonzero_shift(given.get("pep_target")) and given.get("st_type", "sinvert") == "sinvert"):
+    (-st_pc_type cholesky, -st_ksp_type cg) together with a PEP target σ ≠ 0 (the database over `defaults`),
+    whose P(σ) is not symmetric: bad input, refused before anything is computed (rotblade/cli.py) and by
+    _solve_pep for a library caller."""
+    if not _pep_shift_is_nonsymmetric(defaults):
         return []
-    return [(key, given[key], given["pep_target"]) for key, (symmetric, _) in SYMMETRIC_ONLY.items()
-            if given.get(key) in symmetric]
+    opts = PETSc.Options()
+    return [(key, opts.getString(key), opts.getString("pep_target")) for key, (symmetric, _) in SYMMETRIC_ONLY.items()
+            if opts.hasName(key) and opts.getString(key) in symmetric]
 
 
 def _pep_defaults(options):
@@ -413,12 +414,10 @@ def _pep_defaults(options):
 
 def _solve_pep(K, G, M, nmodes, slepc_errors, st_ksp=None, options={}):
     defaults = _pep_defaults(options)
-    opts = PETSc.Options()
-    asked = [f"-{key} {opts.getString(key)}" for key, (symmetric, _) in SYMMETRIC_ONLY.items()
-             if opts.hasName(key) and opts.getString(key) in symmetric]
-    if asked and _pep_shift_is_nonsymmetric(defaults):     # a library caller's options (the CLI refuses them)
-        raise EigenSolveError(f"SLEPc PEP: {', '.join(asked)} needs a symmetric matrix, and P(σ) = K + σG + σ²M "
-                              "is not symmetric about the target σ ≠ 0")
+    asked = nonsymmetric_shift_conflicts(defaults)           # a library caller's options (the CLI refuses them)
+    if asked:
+        raise EigenSolveError(f"SLEPc PEP: {', '.join(f'-{k} {v}' for k, v, _ in asked)} needs a symmetric matrix, "
+                              "and P(σ) = K + σG + σ²M is not symmetric about the target σ ≠ 0")
     pep = SLEPc.PEP().create(K.getComm())
     pep.setOperators([K, G, M])
     # eigenvalues come in pairs ±iω (and conjugates): ask for both members of each pair
