@@ -54,19 +54,23 @@ def others_share(mark):
 QUIET_OTHERS = 0.05
 
 
+def quiet(load_before, load_after, others=None):
+    """Whether a measurement was quiet: with `others` (others_share()) by what other processes did meanwhile
+    (≤ QUIET_OTHERS); without it by the 1-minute load, below 0.5 before and after (which a bench that keeps
+    one core busy for minutes raises towards 1 itself)."""
+    return others <= QUIET_OTHERS if others is not None else max(load_before, load_after) < 0.5
+
+
 def conditions(load_before, load_after, others=None):
-    """One sentence: the machine, the commit and whether it was quiet — with `others` (others_share()) by
-    what other processes did meanwhile (≤ QUIET_OTHERS); without it by the 1-minute load, below 0.5
-    before and after (which a bench that keeps one core busy for minutes raises towards 1 itself)."""
+    """One sentence: the machine, the commit and whether it was quiet (quiet())."""
     import numpy as np
     if others is None:
-        quiet = max(load_before, load_after) < 0.5
         measured = f"1-min load {load_before:.2f} before, {load_after:.2f} after"
     else:
-        quiet = others <= QUIET_OTHERS
         measured = (f"other processes kept {100 * others:.1f} % of the cores busy meanwhile (1-min load "
                     f"{load_before:.2f} before, {load_after:.2f} after, this bench's own included)")
     return (f"{platform.platform()}, {cpu_name()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
             f"numpy {np.__version__}; commit {commit()}; {measured}: "
-            + ("**quiet**." if quiet else "**loaded** (other jobs shared the 2 cores; absolute times are upper "
-                                          "bounds, the same-round ratios are the figures to quote)."))
+            + ("**quiet**." if quiet(load_before, load_after, others) else
+               "**loaded** (other jobs shared the 2 cores; absolute times are upper bounds, the same-round ratios "
+               "are the figures to quote)."))

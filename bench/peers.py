@@ -44,7 +44,7 @@ from pathlib import Path                                             # noqa: E40
 
 import numpy as np                                                   # noqa: E402
 
-from machine import QUIET_OTHERS, busy_since_boot, conditions, others_share  # noqa: E402  (bench/machine.py)
+from machine import busy_since_boot, conditions, others_share, quiet  # noqa: E402  (bench/machine.py)
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
@@ -294,7 +294,7 @@ def measure(repeats=21, warmup=2, log=print):
                                         for k, v in ref.items()},
             "pybmodes_version": worker.version, "pybmodes_numpy": worker.numpy,
             "repeats": repeats, "warmup": warmup, "conditions": conditions(load0, load1, others),
-            "loaded": others > QUIET_OTHERS, "load": [load0, load1], "others_share": others, "main": main.name}
+            "loaded": not quiet(load0, load1, others), "load": [load0, load1], "others_share": others, "main": main.name}
 
 
 def warm_blocks(main, items, rounds=5, calls=WARM_CALLS):

@@ -71,12 +71,11 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", default=str(HERE.parent / "docs" / "results"))
     out = Path(ap.parse_args().out)
-    from machine import commit, cpu_name              # bench/machine.py
-    load0 = os.getloadavg()[0]
+    from machine import busy_since_boot, conditions as measured, others_share     # bench/machine.py
+    load0, mark = os.getloadavg()[0], busy_since_boot()
     results = {nu: study(nu > 0) for nu in (0.3, 0.0)}
-    conditions = (f"{cpu_name()}, {os.cpu_count()} cores; commit {commit()}; 1-min load {load0:.2f} before, "
-                  f"{os.getloadavg()[0]:.2f} after; time: the study of the two speeds (0 and ω0) in this "
-                  "process, the model's set-up included (the first case also loads the JIT cache)")
+    conditions = (measured(load0, os.getloadavg()[0], others_share(mark)) + "  Time: the study of the two speeds "
+                  "(0 and ω0) in this process, the model's set-up included (the first case also loads the JIT cache)")
     out.mkdir(parents=True, exist_ok=True)
     (out / "solid3d_convergence.json").write_text(json.dumps({"conditions": conditions,
                                                               **{str(k): v for k, v in results.items()}}, indent=1))
