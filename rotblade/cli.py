@@ -246,18 +246,21 @@ def _petsc_types_ok(petsc_args):
     options and those PETSc read at start-up (the PETSC_OPTIONS variable, a .petscrc file)."""
     from petsc4py import PETSc
     from rotblade.solvers.eigen import SYMMETRIC_ONLY, nonsymmetric_shift_conflicts
-    from rotblade.solvers.options import command_line_options, invalid_types
+    from rotblade.solvers.options import command_line_options, invalid_numbers, invalid_types
     with command_line_options(petsc_args) as given:
-        bad = invalid_types(sorted(PETSc.Options().getAll()))     # the command line's `given` among them
-        conflicts = nonsymmetric_shift_conflicts()
+        names = sorted(PETSc.Options().getAll())                  # the command line's `given` among them
+        bad, not_numbers = invalid_types(names), invalid_numbers(names)
+        conflicts = nonsymmetric_shift_conflicts() if not not_numbers else []
     where = lambda name: "" if name in given else " (from PETSC_OPTIONS or a PETSc options file)"  # noqa: E731
     for name, value, what, allowed in bad if _rank0() else ():
         _error(f"PETSc option -{name} {value}{where(name)}: not a {what}; one of {', '.join(allowed)}")
+    for name, value in not_numbers if _rank0() else ():
+        _error(f"PETSc option -{name} {value}{where(name)}: not a real number (the eigen solver's target)")
     for name, value, target in conflicts if _rank0() else ():
         _error(f"PETSc option -{name} {value}{where(name)}: needs a symmetric matrix, and with -pep_target "
                f"{target} the shift-and-invert factors P(σ) = K + σG + σ²M, which the Coriolis matrix makes "
                f"non-symmetric; use {SYMMETRIC_ONLY[name][1]} (the default there) or -pep_target 0")
-    return not bad and not conflicts
+    return not bad and not not_numbers and not conflicts
 
 
 def warn_unused(names):

@@ -119,6 +119,25 @@ def invalid_types(names):
     return out
 
 
+#: option-name endings whose value must be a (real) number: the eigen solvers' targets
+_NUMBER_ENDINGS = ("eps_target", "pep_target")
+
+
+def invalid_numbers(names):
+    """(option, value) for each of the option names (PETSc.Options().getAll() keys) that takes a real number
+    (_NUMBER_ENDINGS) and was given something else (-pep_target abc): refused before anything is computed,
+    where SLEPc would fail only once the solver is set up, at every speed."""
+    given = PETSc.Options().getAll()
+    out = []
+    for name in names:
+        if name.endswith(_NUMBER_ENDINGS):
+            try:
+                float(given.get(name))
+            except (TypeError, ValueError):
+                out.append((name, given.get(name)))
+    return out
+
+
 #: prefixes of the options rotblade's solvers read (the fallback where PETSc cannot be asked)
 SOLVER_PREFIXES = ("equilibrium_", "eps_", "pep_", "st_", "mat_", "ksp_", "pc_")
 

@@ -111,6 +111,9 @@ FAULT_CASES = [
      "an LDLᵀ asked for the PEP's shift-and-invert about σ ≠ 0, where P(σ) = K + σG + σ²M is not symmetric: "
      "refused up front (it would invert another matrix and report flutter that is not there)",
      "PETSc option -st_pc_type cholesky: needs a symmetric matrix, and with -pep_target 10 the shift-and-invert"),
+    ("petsc-option-target-not-a-number", {"scene": {"model": GEBT + SOLID}, "args": ["-pep_target", "abc"]}, 2,
+     "a target that is not a number: refused up front, not a PETSc error at every speed of the solid",
+     "PETSc option -pep_target abc: not a real number"),
     ("petsc-option-cg-nonzero-shift-environment", {"scene": {"model": GEBT + SOLID},
                                                    "env": {"PETSC_OPTIONS": "-pep_target 5 -st_ksp_type cg"}}, 2,
      "CG asked for the same non-symmetric solve, in the PETSC_OPTIONS variable", "PETSc option -st_ksp_type cg "
