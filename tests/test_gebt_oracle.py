@@ -1,4 +1,5 @@
-"""GEBT's closed-form operators (the default, `differentiation = "closed"`) against the jets (jet.py), which
+"""GEBT's closed-form operators (the default, `differentiation = "closed"`), their compiled point derivatives
+(gebt_points.c, the default where it builds) and their numpy forms, against the jets (jet.py), which
 differentiate the same energies written once: residual, tangent, mass, gyroscopic and the linear prestress
 K_σ agree to round-off (≤ 1e-12 relative, Frobenius) at random states, on the uniform blade, a tapered and
 twisted profile, a SectionTable with the centre of mass and the elastic axes off the reference line and an
@@ -7,7 +8,7 @@ import numpy as np
 import pytest
 
 from rotblade.examples import OMEGA0, offset_rectangle_table, paper_model
-from rotblade.models.beams import gebt, jet
+from rotblade.models.beams import compiled, gebt, jet
 from rotblade.models.beams.gebt import GEBT
 from rotblade.models.spec import Blade, Effects, Profile, TipMass
 
@@ -42,7 +43,10 @@ CASES = {
 
 
 def operators(m, q, dq, omega, how):
-    m.differentiation = how
+    """The operators by "compiled" (closed forms, compiled point derivatives), "numpy" (closed forms in
+    numpy) or "jets"."""
+    m.differentiation = "jets" if how == "jets" else "closed"
+    m.compiled = how == "compiled"
     return {"residual": m.residual(q, omega), "tangent": m.tangent(q, omega), "mass": m.mass_matrix(q),
             "gyroscopic": m.gyroscopic_matrix(omega, q), "initial_stress": m.initial_stress_stiffness(dq),
             "residual_at_rest": m.residual(q, 0.0), "tangent_at_rest": m.tangent(q, 0.0)}
@@ -52,11 +56,19 @@ def relative(a, b):
     return np.linalg.norm(a - b) / np.linalg.norm(b)
 
 
+def test_the_compiled_point_derivatives_are_built_here():
+    """Where a C compiler is at hand (dolfinx's JIT needs one) the compiled path is the one taken: else
+    the test below would compare the numpy forms with themselves."""
+    assert compiled.library() is not None, compiled.reason()
+    assert GEBT.compiled
+
+
+@pytest.mark.parametrize("how", ["compiled", "numpy"])
 @pytest.mark.parametrize("effects", EFFECTS)
 @pytest.mark.parametrize("case", CASES)
-def test_closed_form_operators_are_the_jets(case, effects):
-    """Every operator of the closed-form path is the jets' to 1e-12 relative, at three random states
-    (rotations up to ≈ 0.3 rad, strains of a few per cent)."""
+def test_closed_form_operators_are_the_jets(case, effects, how):
+    """Every operator of the closed-form path, its point derivatives compiled or in numpy, is the jets' to
+    1e-12 relative, at three random states (rotations up to ≈ 0.3 rad, strains of a few per cent)."""
     m = CASES[case](EFFECTS[effects])
     assert m.differentiation == "closed"                         # the default
     rng = np.random.default_rng(13)
@@ -64,9 +76,9 @@ def test_closed_form_operators_are_the_jets(case, effects):
     for _ in range(3):
         q = m.reference_state() + 0.1 * rng.standard_normal(m.ndofs)
         dq = 1e-3 * rng.standard_normal(m.ndofs)
-        fast = operators(m, q, dq, omega, "closed")
+        fast = operators(m, q, dq, omega, how)
         oracle = operators(m, q, dq, omega, "jets")
-        m.differentiation = "closed"
+        m.differentiation, m.compiled = "closed", True
         for name in fast:
             assert relative(fast[name], oracle[name]) <= TOL, (name, relative(fast[name], oracle[name]))
 

@@ -27,7 +27,9 @@ default (`GEBT.differentiation = "closed"`) they come from closed-form point der
 all points of all elements: R(c), H(c) and their first and second derivatives (wm_derivatives), the
 sectional strains' Jacobian and curvature term (strain_derivatives), then the chain rule in the 6 strains
 (∇W = Jᵀ W_ε, ∇²W = Jᵀ W_εε J + Σ (W_ε)_i ∇²ε_i; the fibre excess from its monomials); mass and gyroscopic
-matrices alike.  `differentiation = "jets"` differentiates the same energy functions by jets (jet.py):
+matrices alike.  The point derivatives of the residual and tangent are compiled where a C compiler is
+at hand (gebt_points.c through models/beams/compiled.py; `GEBT.compiled = False` or ROTBLADE_COMPILED=0
+keep the numpy forms, which are its oracle).  `differentiation = "jets"` differentiates the same energy functions by jets (jet.py):
 the oracle the closed forms are held to, to round-off (tests/test_gebt_oracle.py).
 Elements: Lagrange of order p (default 2) on equispaced nodes, u and c interpolated alike; the
 stored energy is integrated with p Gauss points (reduced: standard cure of shear locking for
@@ -39,7 +41,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import jet
+from . import compiled as _compiled, jet
 from .base import BeamModel, gauss_legendre
 from ..sections import pretwist_stiffness, rotate6, span_rotation
 from .section import RectangularSection
@@ -285,6 +287,7 @@ _SVK_MONOMIALS = (
 )
 _SVK_EXPONENTS = np.array([p for p, _ in _SVK_MONOMIALS])
 _SVK_COEFFICIENTS = np.array([c for _, c in _SVK_MONOMIALS], dtype=float)
+_SVK_EXPONENTS_C = np.ascontiguousarray(_SVK_EXPONENTS, dtype=np.intc)      # gebt_points.c's table
 
 
 def _monomial_derivative_tables(P):
@@ -377,6 +380,9 @@ class GEBT(BeamModel):
     # (wm_derivatives, strain_derivatives; the default); "jets": the same energies differentiated by
     # jets (jet.py), kept as the oracle of the closed forms (tests/test_gebt_oracle.py)
     differentiation = "closed"
+    #: on the closed path, the residual's and tangent's point derivatives from gebt_points.c where it can
+    #: be built (models/beams/compiled.py), else from the numpy forms below (the same to round-off)
+    compiled = True
 
     def _setup(self, degree=2, sectional_law=None, strain_points=None, inertia_points=None, tip_mass=None,
                pretwist_coupling=True):
@@ -908,6 +914,9 @@ class GEBT(BeamModel):
         """Element gradient and Hessian of Π − T₀ (E, nloc), (E, nloc, nloc): _potential_jets' result
         from the closed-form point derivatives (the default path); of −T₀ alone without `elastic`."""
         xe = self._element_dofs(q)
+        lib = _compiled.library() if self.compiled else None
+        if lib is not None:
+            return self._potential_compiled(lib, xe, omega, hessian, elastic)
         zs = np.einsum("qvn,en->eqv", self.Bs, xe)
         order, Qs = 2 if hessian else 1, zs.shape[1]
         zm = np.einsum("qvn,en->eqv", self.inertia.B, xe) if omega != 0.0 else None
@@ -930,6 +939,76 @@ class GEBT(BeamModel):
                 if ke is not None:
                     ke[pts.elements] = ke[pts.elements] - kc
         return re, ke
+
+    def _potential_compiled(self, lib, xe, omega, hessian=True, elastic=True):
+        """_potential_closed's element gradient and Hessian from gebt_points.c: the same point derivatives
+        and pull-back, one call for the strain energy and one per inertia set."""
+        xe = np.ascontiguousarray(xe, dtype=float)
+        E, nl = xe.shape
+        re = np.zeros((E, nl))
+        ke = np.zeros((E, nl, nl)) if hessian else None
+        x, r, k = xe.ctypes.data, re.ctypes.data, None if ke is None else ke.ctypes.data
+        if elastic:
+            lib.gebt_strain_elements(E, nl // 6, *self._strain_arguments(), x, int(hessian), r, k)
+        if omega != 0.0:
+            Om = omega * self.omega_axis
+            P = np.dot(Om, Om) * np.eye(3) - np.outer(Om, Om)
+            spin = int(self.effects.spin_softening)
+            for pts in self.inertia_sets:
+                lib.gebt_centrifugal_elements(*self._inertia_arguments(pts), nl // 6, x, P.ctypes.data, spin,
+                                              int(hessian), -1.0, r, k)
+        return re, ke
+
+    def _strain_arguments(self):
+        """gebt_strain_elements' arguments of the model (points, shape tables, C*, the fibre excess's
+        coefficients): its data per strain point, contiguous, kept while C_s and rect_s are the same."""
+        key = (self.C_s, self.rect_s, self.sectional_law, self.youngs_modulus)
+        kept = getattr(self, "_strain_kept", None)
+        if kept is not None and self._same_key(kept[0], key):
+            return kept[2]
+        shape = self.ss.shape
+        C = 0.5 * (self.C_s + np.swapaxes(self.C_s, -1, -2))
+        arrays = [np.ascontiguousarray(a, dtype=float) for a in (self.Ns, self.dNs, self.ws,
+                                                                 np.broadcast_to(C, shape + (6, 6)))]
+        K = cs = None
+        if self.sectional_law == "svk":
+            w, h, theta = (np.broadcast_to(a, shape) for a in self.rect_s)
+            integrals = self.youngs_modulus * np.stack(
+                [w * h, h * w ** 3 / 12.0, w * h ** 3 / 12.0, h * w ** 5 / 80.0, w * h ** 5 / 80.0,
+                 w ** 3 * h ** 3 / 144.0], axis=-1)
+            K = np.ascontiguousarray(integrals @ _SVK_COEFFICIENTS.T)
+            cs = np.ascontiguousarray(np.stack([np.cos(theta), np.sin(theta)], axis=-1), dtype=float)
+        arrays += [_SVK_EXPONENTS_C, K, cs]
+        ptr = _compiled.pointer
+        args = (self.ws.size,) + tuple(ptr(a) for a in arrays[:4]) + (_SVK_EXPONENTS_C.shape[0],) + tuple(
+            ptr(a) for a in arrays[4:])
+        self._strain_kept = (key, arrays, args)
+        return args
+
+    def _inertia_arguments(self, pts):
+        """gebt_centrifugal_elements' leading arguments for inertia set `pts`: its elements, points, shape
+        values N (its B maps each node's [u, c] by N alone), weights, and per point m, J_A, η (NULL where
+        all on the line) and X = x₀ − p, contiguous, kept."""
+        kept = getattr(self, "_inertia_kept", {})
+        key = (id(pts), self.axis_point.tobytes())
+        if key in kept and kept[key][0] is pts:
+            return kept[key][2]
+        N = pts.B[:, 0, 0::6]
+        B = np.zeros_like(pts.B)
+        for a in range(N.shape[1]):
+            B[:, :, 6 * a:6 * a + 6] = N[:, a, None, None] * np.eye(6)
+        if not np.array_equal(B, pts.B):
+            raise ValueError("an inertia set whose B is not N_a times the identity per node")
+        X = np.stack(np.broadcast_arrays(pts.s - self.axis_point[0], -self.axis_point[1] + 0.0 * pts.s,
+                                         -self.axis_point[2] + 0.0 * pts.s), axis=-1)
+        arrays = [np.ascontiguousarray(pts.elements, dtype=np.intc)] + [
+            None if a is None else np.ascontiguousarray(a, dtype=float)
+            for a in (N, pts.w, pts.m, pts.JA, pts.eta if pts.offset else None, X)]
+        ptr = _compiled.pointer
+        args = (pts.elements.size, ptr(arrays[0]), pts.w.size) + tuple(ptr(a) for a in arrays[1:])
+        kept[key] = (pts, arrays, args)
+        self._inertia_kept = kept
+        return args
 
     def _potential(self, q, omega, hessian=True):
         q, omega = np.asarray(q, dtype=float), float(omega)
