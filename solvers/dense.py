@@ -36,7 +36,8 @@ right one skew, so with z = Lᵀy the reversed problem μ z = T z, μ = 1/λ, ha
 
 and iT is Hermitian: its eigenvalues are ±1/ω, real, the system is gyroscopically stable
 (λ = ±iω; the theorem that K > 0 makes it so), and the largest n_modes of them — the lowest
-frequencies, to relative accuracy — come from one partial Hermitian eigensolve (LAPACK ?heevr).
+frequencies, to relative accuracy — come from one real symmetric eigensolve of TᵀT and a small
+Hermitian Rayleigh–Ritz (or, where that subspace is not invariant, a partial Hermitian ?heevr of iT).
 Its cost grows as (2n)³: at 36 DOFs it took 0.6× the time of ARPACK's shift-invert on the same
 pencil, beyond ≈ 50 DOFs more (solvers.eigen.GYROSCOPIC_DENSE_MAX).  Where K or M is not
 positive definite (a divergent or unstable state) or G is not skew, the call says so
@@ -47,6 +48,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 import scipy.sparse.linalg
+from scipy.linalg import lapack
 
 from . import backward
 from .backward import coefficient_norm
@@ -116,27 +118,52 @@ def solve_quadratic(K, G, M, n_modes=None, method="dense", sigma=0.0):
     return QuadraticEigenSolution(sol.frequencies, sol.eigenvalues, X, be)
 
 
+#: the largest ‖TU − US‖/‖T‖ of the real route's subspace that counts as invariant (else the Hermitian solve)
+INVARIANCE_TOLERANCE = 1e-10
+
+
 def _solve_gyroscopic(K, G, M, n_modes):
-    """The n_modes lowest pairs of the scaled gyroscopic pencil through the Hermitian iT (module doc)."""
+    """The n_modes lowest pairs of the scaled gyroscopic pencil through the Hermitian iT (module doc).
+
+    The real route first: TᵀT = −T² is real symmetric with the eigenvalues θ² of iT, each twice, and the
+    eigenvectors of its 2(n_modes + 1) largest span an invariant subspace of T (the n_modes + 1 lowest
+    modes' [φ; λφ] planes) when the cut falls between two distinct θ; the Rayleigh–Ritz of iT on that
+    subspace (a Hermitian problem of that size) gives the pairs.  One real LAPACK ?syevd of the 2n × 2n
+    matrix costs 0.45 × the complex ?heevr of iT it replaces (36 DOFs).  Where the subspace is not
+    invariant to INVARIANCE_TOLERANCE (a cluster of equal θ cut in two) the Hermitian solve of iT decides."""
     n = K.shape[0]
     if n_modes is None:
         n_modes = n
     if G is None or np.linalg.norm(G + G.T) > 1e-13 * np.linalg.norm(G):
         raise NotGyroscopic("G is not skew-symmetric")
-    try:
-        LK = scipy.linalg.cholesky(K, lower=True)
-        LM = scipy.linalg.cholesky(M, lower=True)
-    except np.linalg.LinAlgError as exc:
-        raise NotGyroscopic("K or M is not positive definite") from exc
-    C = scipy.linalg.solve_triangular(LK, LM, lower=True)
-    Gh = scipy.linalg.solve_triangular(LK, scipy.linalg.solve_triangular(LK, G, lower=True).T, lower=True).T
-    T = np.block([[-Gh, -C], [C.T, np.zeros((n, n))]])
+    LK, info_k = lapack.dpotrf(K, lower=1, clean=1)
+    LM, info_m = lapack.dpotrf(M, lower=1, clean=1)
+    if info_k or info_m:
+        raise NotGyroscopic("K or M is not positive definite")
+    C, _ = lapack.dtrtrs(LK, LM, lower=1)
+    Gh, _ = lapack.dtrtrs(LK, np.ascontiguousarray(lapack.dtrtrs(LK, G, lower=1)[0].T), lower=1)
+    T = np.zeros((2 * n, 2 * n))
+    T[:n, :n], T[:n, n:], T[n:, :n] = -Gh.T, -C, C.T
     T = 0.5 * (T - T.T)                                    # skew to the last bit
-    theta, Z = scipy.linalg.eigh(1j * T, subset_by_index=[2 * n - n_modes, 2 * n - 1], driver="evr")
-    theta, Z = theta[::-1], Z[:, ::-1]                     # θ = 1/ω, largest first
+    theta = Z = None
+    wanted = 2 * (n_modes + 1)
+    if wanted < 2 * n:
+        w, U, info = lapack.dsyevd(T.T @ T, lower=1)
+        if info == 0 and w[-1] > 0:
+            U = U[:, -wanted:]
+            TU = T @ U
+            S = U.T @ TU
+            S = 0.5 * (S - S.T)
+            if np.linalg.norm(TU - U @ S) <= INVARIANCE_TOLERANCE * np.sqrt(w[-1]) * np.sqrt(wanted):
+                th, Y = np.linalg.eigh(1j * S)
+                theta, Z = th[::-1][:n_modes], U @ Y[:, ::-1][:, :n_modes]
+    if theta is None:
+        theta, Z = scipy.linalg.eigh(1j * T, subset_by_index=[2 * n - n_modes, 2 * n - 1], driver="evr")
+        theta, Z = theta[::-1], Z[:, ::-1]                 # θ = 1/ω, largest first
     if not np.all(theta > 0):
         raise NotGyroscopic("a non-positive 1/ω")
-    X = scipy.linalg.solve_triangular(LK, Z[:n], lower=True, trans="T")   # φ = L_K⁻ᵀ z₁
+    Xr, _ = lapack.dtrtrs(LK, np.hstack([Z[:n].real, Z[:n].imag]), lower=1, trans=1)   # φ = L_K⁻ᵀ z₁
+    X = Xr[:, :n_modes] + 1j * Xr[:, n_modes:]
     freq = 1.0 / theta
     return QuadraticEigenSolution(freq, 1j * freq, X / np.linalg.norm(X, axis=0), None)
 

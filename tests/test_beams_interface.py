@@ -4,6 +4,7 @@ Every number asserted here says where it comes from: the paper (Maqueda, Bauchau
 Shabana 2007, "the paper"), an identity of the formulation, or an invariance.
 """
 import numpy as np
+import scipy.linalg
 import pytest
 
 from rotblade.models.beams import MODELS
@@ -209,6 +210,43 @@ def test_gyroscopic_hermitian_form_equals_qz(name):
     # the same mode shapes: |cos| of the angle between φ's of the two solves (simple modes)
     cos = np.abs(np.sum(np.conj(gy.vectors) * qz.vectors, axis=0))
     np.testing.assert_allclose(cos, 1.0, atol=1e-9)
+
+
+def test_gyroscopic_real_route_equals_the_hermitian_solve(monkeypatch):
+    """The real route of the structured solve (TᵀT's invariant subspace and a Rayleigh–Ritz, solvers/dense.py)
+    against the Hermitian ?heevr of iT it stands in for (forced by an invariance tolerance nothing meets),
+    GEBT at ω0: the same six frequencies to 1e-13 (measured 1.2e-15), the same shapes."""
+    from rotblade.solvers import dense
+    model = paper_model("gebt", resolution=2)
+    equilibrate(model, OMEGA0)
+    K, G, M = model.operators(OMEGA0)
+    real = solve_quadratic(K, G, M, 6, method="gyroscopic")
+    monkeypatch.setattr(dense, "INVARIANCE_TOLERANCE", -1.0)
+    herm = solve_quadratic(K, G, M, 6, method="gyroscopic")
+    np.testing.assert_allclose(real.frequencies, herm.frequencies, rtol=1e-13, atol=0)
+    np.testing.assert_allclose(np.abs(np.sum(np.conj(real.vectors) * herm.vectors, axis=0)), 1.0, atol=1e-9)
+
+
+@pytest.mark.parametrize("nmodes", [1, 2, 3])
+def test_gyroscopic_cluster_at_the_cut(monkeypatch, nmodes):
+    """Double frequencies (K = diag(1, 1, 4, 4, 9, 9, 16, 16), M = 1, a weak Coriolis coupling inside each
+    pair: ω = 1 ± ε, 2 ± ε, …): the real route takes nmodes + 1 modes' subspace, which cuts a pair in two
+    where nmodes is even (2: ω = 1 ± ε and one of 2 ± ε, not invariant to 1e-10), and then the Hermitian
+    solve decides; every answer is exact."""
+    from rotblade.solvers import dense
+    eps = 1e-9
+    K = np.diag([1.0, 1.0, 4.0, 4.0, 9.0, 9.0, 16.0, 16.0])
+    G = np.zeros((8, 8))
+    for i in range(0, 8, 2):
+        G[i, i + 1], G[i + 1, i] = -2 * eps, 2 * eps          # (K + λG + λ²)φ = 0: λ = i(√k ± ε) to O(ε²)
+    calls = []
+    hermitian = scipy.linalg.eigh
+    monkeypatch.setattr(dense.scipy.linalg, "eigh", lambda *a, **k: calls.append(1) or hermitian(*a, **k))
+    sol = solve_quadratic(K, G, np.eye(8), nmodes, method="gyroscopic")
+    exact = np.sort(np.concatenate([np.sqrt(np.diag(K))[::2] + d for d in (-eps, eps)]))[:nmodes]
+    np.testing.assert_allclose(sol.frequencies, exact, rtol=1e-12, atol=0)
+    assert sol.backward_errors.max() < 1e-15
+    assert bool(calls) == (nmodes % 2 == 0)        # the Hermitian solve where the cut splits a pair
 
 
 def test_gyroscopic_form_refuses_an_unstable_state():
