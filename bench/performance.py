@@ -360,7 +360,7 @@ def page(P, R):
         f"{verdict(max(on['cpu_ratio_median'], on.get('warm_cpu_ratio_median', 0)) <= 1.0)} | "
         f"CPU ms: equilibrium {on['equilibrium_cpu_ms']:.1f} ({on['newton_iterations']} Newton it.) + operators "
         f"{on['operators_cpu_ms']:.1f} + eigen {on['eigen_cpu_ms']:.1f} + labels {on['labels_cpu_ms']:.1f}; the "
-        "equilibrium alone is ≈ " + f"{on['equilibrium_cpu_ms'] / rows[main]['cpu_ms_median']:.0f} × pyBModes' "
+        "equilibrium alone is " + f"{on['equilibrium_cpu_ms'] / rows[main]['cpu_ms_median']:.2f} × pyBModes' "
         "whole speed (profile below) |")
     lp = rows.get(peers.PYBMODES_PHYSICS, off)      # an earlier run's page had no linear-prestress row
     lines.append(
@@ -380,7 +380,7 @@ def page(P, R):
         f"vs {rows[dense]['cpu_ms_median']:.2f} ms (scipy.linalg.eig, {2 * on['ndofs']}×{2 * on['ndofs']} pencil, with "
         f"vectors): ratio **{r_dense[0]:.1f}** ({r_dense[1]:.1f}–{r_dense[2]:.1f}) | {verdict(r_dense[0] <= 3.0)} | "
         f"eigen alone is {on['eigen_cpu_ms']:.1f} CPU ms (rotblade's dense path up to 50 DOFs: the Hermitian form of the "
-        f"gyroscopic problem, {on['eigen_cpu_ms'] / rows[dense]['cpu_ms_median']:.2f} × the dense solve); the rest is equilibrium + operators + "
+        f"gyroscopic problem, by the real route (TᵀT), {on['eigen_cpu_ms'] / rows[dense]['cpu_ms_median']:.2f} × the dense solve); the rest is equilibrium + operators + "
         "labels |")
     # 2. labels in the default sweep
     if "demo" in R:
@@ -472,14 +472,16 @@ def page(P, R):
               f"Coriolis, {off['cpu_ratio_median']:.1f} × without.  Of GEBT's speed the equilibrium from rest is "
               f"{share('equilibrium'):.0f} %, the operators {share('operators'):.0f} %, the labels "
               f"{share('labels'):.0f} % and the eigen solve {share('eigen'):.0f} % (the Hermitian form of the "
-              f"gyroscopic problem, solvers/dense.py: {on['eigen_cpu_ms'] / rows[dense]['cpu_ms_median']:.2f} × the "
+              f"gyroscopic problem by its real route, solvers/dense.py: {on['eigen_cpu_ms'] / rows[dense]['cpu_ms_median']:.2f} × the "
               "full dense eig of the linearisation)"
               + (f"; {100 * jets:.0f} % of the speed's own time is still in models/beams/jet.py" if jets else "")
-              + f".  What is left above pyBModes' whole speed is the equilibrium and operators, "
-              f"{rest_ms:.2f} ms: the closed-form energy's numpy calls on 8 quadrature points (a few hundred small "
-              f"array operations per energy evaluation, {on['newton_iterations']} per Newton solve from rest: the one "
-              "at rest is kept, gebt._potential_at_rest), i.e. interpreter overhead rather than arithmetic; fusing "
-              "them (or compiling the point kernels) is the remaining step."
+              + f".  The equilibrium and operators take {rest_ms:.2f} ms: {on['newton_iterations']} Newton "
+              "iterations from rest, each one evaluation of the energy's gradient and Hessian by the compiled point "
+              "derivatives (models/beams/gebt_points.c, about 0.03 ms on 2 elements; the numpy closed forms they "
+              "replace took about 0.37 ms), so most of it is now the SNES's Python callbacks, the dense LU and the "
+              "mass and gyroscopic matrices (numpy); the eigen solve is the largest part left." + (
+                  "" if R.get("compiled", {}).get("library", True) else
+                  "  (This run had no compiled library: " + str(R["compiled"].get("reason")) + ".)")
               + (f"  With pyBModes' physics (linear prestress, no Coriolis) GEBT costs {lp['cpu_ratio_median']:.2f} × "
                  f"pyBModes: its linear solve, K + K_σ, eigen solve and labels take {lp['equilibrium_cpu_ms']:.2f}, "
                  f"{lp['operators_cpu_ms']:.2f}, {lp['eigen_cpu_ms']:.2f} and {lp['labels_cpu_ms']:.2f} CPU ms, "
@@ -567,6 +569,8 @@ def main(argv=None):
         kept = {k: v for k, v in previous["rest"].items() if k in args.skip}
     P = peers.measure(max(args.repeats, 15)) if not args.only or "peers" in args.only else previous["peers"]
     R, skipped = {}, {}
+    from rotblade.models.beams import compiled
+    R["compiled"] = {"library": compiled.library() is not None, "reason": compiled.reason()}
 
     def row(name, fn):
         """fn() into R[name]; a row that runs past its bound is recorded as skipped, not fatal."""
