@@ -99,11 +99,14 @@ def section_fit(points, displacement, weights, frame, sections=None):
 MOTIONS = ("a", "v", "w", "b", "c", "theta")
 
 
-def _motion_energies(totals, fit):
-    """(6, k): Σ w|x|² per motion (a, v, b, w, c, θ) of each of k modes over its total, for motions (n, k)."""
+def _motion_weights(fit):
+    """(6, n): the mass weight of each motion of MOTIONS (a, v, w: m; b: J_yy; c: J_zz; θ: J_yy + J_zz)."""
     m, Iy, Iz = fit["m"], fit["Iy"], fit["Iz"]
-    X = np.stack([fit[k] for k in ("a", "v", "b", "w", "c", "theta")])        # (6, n, k)
-    W = np.stack([m, m, Iy, m, Iz, Iy + Iz])                                  # (6, n)
+    return np.stack([m, m, m, Iy, Iz, Iy + Iz])
+
+
+def _motion_energies(totals, W, X):
+    """(6, k): Σ w|x|² per motion of MOTIONS of each of k modes over its total, for motions X (6, n, k)."""
     return np.einsum("ij,ijk->ik", W, X.real * X.real + X.imag * X.imag) / np.asarray(totals, dtype=float)
 
 
@@ -113,13 +116,11 @@ def _signature_sections(n, stations):
     return np.unique(np.linspace(0, n - 1, min(stations, n)).round().astype(int))
 
 
-def _signatures(fit, stations=SIGNATURE_STATIONS):
-    """(6 × stations, k): each mode's mass-weighted section motion at ≤ `stations` sections, flattened."""
-    idx = _signature_sections(fit["m"].size, stations)
-    m, Iy, Iz = fit["m"][idx], fit["Iy"][idx], fit["Iz"][idx]
-    weights = np.sqrt(np.concatenate([m, m, m, Iy, Iz, Iy + Iz]))[:, None]
-    motion = np.concatenate([fit[k][idx] for k in MOTIONS])
-    return (weights * motion).astype(complex)
+def _signatures(W, X, stations=SIGNATURE_STATIONS):
+    """(6 × stations, k): each mode's mass-weighted section motion at ≤ `stations` sections, flattened
+    (motion by motion, MOTIONS' order), from the weights W (6, n) and motions X (6, n, k)."""
+    idx = _signature_sections(W.shape[1], stations)
+    return (np.sqrt(W[:, idx])[..., None] * X[:, idx]).reshape(6 * idx.size, -1).astype(complex)
 
 
 def stack_fits(fits):
@@ -135,15 +136,25 @@ def describe_many(totals, fit):
     totals (k,), in one pass of array operations: what every model's modes_data returns
     (models/interface.py)."""
     totals = np.asarray(totals, dtype=float)
+    X = np.stack([np.asarray(fit[k]).reshape(fit["m"].size, totals.size) for k in MOTIONS])   # (6, n, k)
+    W = _motion_weights(fit)
     if fit["m"].size == 0:
         e = np.zeros((6, totals.size))
     else:
-        e = _motion_energies(np.where(totals == 0.0, 1.0, totals), fit) * (totals != 0.0)
-    flap, lag, torsion, axial = e[3] + e[4], e[1] + e[2], e[5], e[0]
-    signatures = _signatures(fit)
-    return [({Family.FLAP: float(flap[j]), Family.LAG: float(lag[j]), Family.TORSION: float(torsion[j]),
-              Family.AXIAL: float(axial[j])}, signatures[:, j], family_parts(signatures[:, j]))
+        e = _motion_energies(np.where(totals == 0.0, 1.0, totals), W, X) * (totals != 0.0)
+    flap, lag, torsion, axial = ((e[2] + e[4]).tolist(), (e[1] + e[3]).tolist(), e[5].tolist(), e[0].tolist())
+    signatures = _signatures(W, X)
+    parts = _family_parts_many(signatures)
+    return [({Family.FLAP: flap[j], Family.LAG: lag[j], Family.TORSION: torsion[j], Family.AXIAL: axial[j]},
+             signatures[:, j], {f: p[:, j] for f, p in parts.items()})
             for j in range(totals.size)]
+
+
+def _family_parts_many(signatures):
+    """family_parts of every column of `signatures` (6k, n) at once: {family: (·, n)}."""
+    a, v, w, b, c, th = signatures.reshape(6, signatures.shape[0] // 6, -1)
+    return {Family.AXIAL: a, Family.LAG: np.concatenate([v, b]), Family.FLAP: np.concatenate([w, c]),
+            Family.TORSION: th}
 
 
 def family_parts(signature):

@@ -1168,43 +1168,53 @@ class GEBT(BeamModel):
         if self.differentiation == "jets":
             return super()._section_fits(vectors)
         Z, HtF, F, fixed = self._section_fit_maps()
-        full = np.zeros((self.nfull, vectors.shape[1]), dtype=complex)
-        full[self.free] = vectors
-        z = (Z @ full).reshape(-1, 6, vectors.shape[1])                     # [u, δc] at the points, per mode
-        du = np.einsum("pik,ij->pjk", z[:, :3], F)
-        psi = np.einsum("pik,pij->pjk", z[:, 3:], HtF)                      # (H δc)ᵀ F
+        Zf = self._section_fit_static()[4]
+        z = (Zf @ vectors).reshape(-1, 6, vectors.shape[1])                 # [u, δc] at the points, per mode
+        du = F.T @ z[:, :3]
+        psi = np.swapaxes(HtF, -1, -2) @ z[:, 3:]                           # (H δc)ᵀ F
         fit = dict(fixed, a=du[:, 0], v=du[:, 1], w=du[:, 2], b=-psi[:, 2], c=psi[:, 1], theta=psi[:, 0])
-        totals = np.real(np.einsum("ik,ik->k", vectors.conj(), self.state_mass() @ vectors))
+        totals = np.real(np.sum(vectors.conj() * (self.state_mass() @ vectors), axis=0))
         return totals, fit
 
     def _section_fit_maps(self):
         """What _section_fit needs of the model and its state, kept while the state does not change (the
         modes of one speed share it): Z, all coordinates → [u, c] at every inertia point (P·6, nfull);
-        Hᵀ F per point at the state (P, 3, 3); F; the points' s, m w, J_yy w, J_zz w."""
+        Hᵀ F per point at the state (P, 3, 3); F; the points' s, m w, J_yy w, J_zz w.  All but Hᵀ F are
+        the model's, built once."""
         q = self.q
         cached = getattr(self, "_fit_maps", None)
         if cached is not None and np.array_equal(cached[0], q):
             return cached[1]
+        Z, F, fixed, Zc, _ = self._section_fit_static()
+        c = (Zc @ self._expand(q)).reshape(-1, 3)                          # c at every inertia point
+        maps = (Z, np.swapaxes(wm_derivatives(c, 0)["H"], -1, -2) @ F, F, fixed)
+        self._fit_maps = (np.array(q), maps)
+        return maps
+
+    def _section_fit_static(self):
+        """(Z, F, the points' s, m w, J_yy w, J_zz w, Zc: all coordinates → c at the points, Zf: the
+        independent coordinates → [u, c] there) of _section_fit_maps and _section_fits."""
+        kept = getattr(self, "_fit_static", None)
+        if kept is not None:
+            return kept
         F = np.column_stack(self.label_frame)                              # blade → (span, lag, flap)
-        xq = self._element_dofs(q)
-        Zs, H, parts = [], [], {k: [] for k in ("s", "m", "Iy", "Iz")}
+        Zs, parts = [], {k: [] for k in ("s", "m", "Iy", "Iz")}
         for pts in self.inertia_sets:
             E, Q = pts.s.shape
             Zp = np.zeros((E, Q, 6, self.nfull))
             for e, el in enumerate(pts.elements):
                 Zp[e][:, :, self.dofs_e[el]] = pts.B
             Zs.append(Zp.reshape(-1, self.nfull))
-            zs = np.einsum("qvn,en->eqv", pts.B, xq[pts.elements])
-            H.append(wm_derivatives(zs[..., 3:6], 0)["H"].reshape(-1, 3, 3))
             J = np.einsum("ai,eqab,bj->eqij", F, pts.JA, F).reshape(-1, 3, 3)   # ρ∫ΔXΔXᵀ dA, label frame
             w = np.broadcast_to(pts.w, pts.s.shape).ravel()
             for k, v in (("s", pts.s.ravel()), ("m", pts.m.ravel() * w), ("Iy", J[:, 1, 1] * w),
                          ("Iz", J[:, 2, 2] * w)):
                 parts[k].append(v)
-        maps = (np.concatenate(Zs), np.swapaxes(np.concatenate(H), -1, -2) @ F, F,
-                {k: np.concatenate(v) for k, v in parts.items()})
-        self._fit_maps = (np.array(q), maps)
-        return maps
+        Z = np.concatenate(Zs)
+        Zc = np.ascontiguousarray(Z.reshape(-1, 6, self.nfull)[:, 3:].reshape(-1, self.nfull))
+        self._fit_static = (Z, F, {k: np.concatenate(v) for k, v in parts.items()}, Zc,
+                            np.ascontiguousarray(Z[:, self.free]))
+        return self._fit_static
 
     def _section_fit_jets(self, phi):
         """_section_fit as it was before the closed forms (H by jets, per mode): the reference of the bench."""
