@@ -116,11 +116,14 @@ def _signature_sections(n, stations):
     return np.unique(np.linspace(0, n - 1, min(stations, n)).round().astype(int))
 
 
-def _signatures(W, X, stations=SIGNATURE_STATIONS):
+def _signatures(W, X, stations=SIGNATURE_STATIONS, root_W=None):
     """(6 × stations, k): each mode's mass-weighted section motion at ≤ `stations` sections, flattened
-    (motion by motion, MOTIONS' order), from the weights W (6, n) and motions X (6, n, k)."""
+    (motion by motion, MOTIONS' order), from the weights W (6, n) (or their square roots) and motions X (6, n, k)."""
+    root_W = np.sqrt(W) if root_W is None else root_W
     idx = _signature_sections(W.shape[1], stations)
-    return (np.sqrt(W[:, idx])[..., None] * X[:, idx]).reshape(6 * idx.size, -1).astype(complex)
+    if idx.size == W.shape[1]:                      # every section: no gather
+        return (root_W[..., None] * X).reshape(6 * idx.size, -1).astype(complex)
+    return (root_W[:, idx][..., None] * X[:, idx]).reshape(6 * idx.size, -1).astype(complex)
 
 
 def stack_fits(fits):
@@ -137,13 +140,19 @@ def describe_many(totals, fit):
     (models/interface.py)."""
     totals = np.asarray(totals, dtype=float)
     X = np.stack([np.asarray(fit[k]).reshape(fit["m"].size, totals.size) for k in MOTIONS])   # (6, n, k)
-    W = _motion_weights(fit)
-    if fit["m"].size == 0:
+    return describe_motions(totals, X, _motion_weights(fit))
+
+
+def describe_motions(totals, X, W, root_W=None):
+    """describe_many's result from the motions X (6, n, k) of k modes at n sections, in MOTIONS' order,
+    their weights W (6, n) (_motion_weights; root_W = √W if the caller keeps it) and the totals (k,)."""
+    totals = np.asarray(totals, dtype=float)
+    if W.shape[1] == 0:
         e = np.zeros((6, totals.size))
     else:
         e = _motion_energies(np.where(totals == 0.0, 1.0, totals), W, X) * (totals != 0.0)
     flap, lag, torsion, axial = ((e[2] + e[4]).tolist(), (e[1] + e[3]).tolist(), e[5].tolist(), e[0].tolist())
-    signatures = _signatures(W, X)
+    signatures = _signatures(W, X, root_W=root_W)
     parts = _family_parts_many(signatures)
     return [({Family.FLAP: flap[j], Family.LAG: lag[j], Family.TORSION: torsion[j], Family.AXIAL: axial[j]},
              signatures[:, j], {f: p[:, j] for f, p in parts.items()})
@@ -177,7 +186,7 @@ def align_degenerate(frequencies, signatures, parts, rtol=1e-8):
     Returns a list of (cluster indices, m×m coefficient matrix R): new vectors = old @ R.
     """
     import scipy.linalg
-    order = np.argsort(frequencies)
+    order = sorted(range(len(frequencies)), key=lambda i: frequencies[i])
     clusters, cur = [], [order[0]] if len(order) else []
     for i in order[1:]:
         if abs(frequencies[i] - frequencies[cur[-1]]) <= rtol * max(abs(frequencies[i]), 1e-300):

@@ -29,6 +29,8 @@ _SIGNATURES = {
     "gebt_strain_elements": [_I, _I, _I, _P, _P, _P, _P, _I, _P, _P, _P, _P, _I, _P, _P],
     "gebt_centrifugal_elements": [_I, _P, _I, _P, _P, _P, _P, _P, _P, _I, _P, _P, _I, _I, ctypes.c_double,
                                   _P, _P],
+    "gebt_inertia_elements": [_I, _P, _I, _P, _P, _P, _P, _P, _P, _I, _P, _P, _I, _P],
+    "gebt_material_tangent": [_I, _P, _P],
 }
 
 

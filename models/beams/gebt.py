@@ -27,9 +27,10 @@ default (`GEBT.differentiation = "closed"`) they come from closed-form point der
 all points of all elements: R(c), H(c) and their first and second derivatives (wm_derivatives), the
 sectional strains' Jacobian and curvature term (strain_derivatives), then the chain rule in the 6 strains
 (∇W = Jᵀ W_ε, ∇²W = Jᵀ W_εε J + Σ (W_ε)_i ∇²ε_i; the fibre excess from its monomials); mass and gyroscopic
-matrices alike.  The point derivatives of the residual and tangent are compiled where a C compiler is
-at hand (gebt_points.c through models/beams/compiled.py; `GEBT.compiled = False` or ROTBLADE_COMPILED=0
-keep the numpy forms, which are its oracle).  `differentiation = "jets"` differentiates the same energy functions by jets (jet.py):
+matrices alike.  The point derivatives of the residual and tangent, the mass and gyroscopic blocks and
+H(c) for the labels are compiled where a C compiler is at hand (gebt_points.c through
+models/beams/compiled.py; `GEBT.compiled = False` or ROTBLADE_COMPILED=0 keep the numpy forms, which are
+its oracle).  `differentiation = "jets"` differentiates the same energy functions by jets (jet.py):
 the oracle the closed forms are held to, to round-off (tests/test_gebt_oracle.py).
 Elements: Lagrange of order p (default 2) on equispaced nodes, u and c interpolated alike; the
 stored energy is integrated with p Gauss points (reduced: standard cure of shear locking for
@@ -43,6 +44,7 @@ import numpy as np
 
 from . import compiled as _compiled, jet
 from .base import BeamModel, gauss_legendre
+from ..labels import describe_motions
 from ..sections import pretwist_stiffness, rotate6, span_rotation
 from .section import RectangularSection
 
@@ -288,6 +290,7 @@ _SVK_MONOMIALS = (
 _SVK_EXPONENTS = np.array([p for p, _ in _SVK_MONOMIALS])
 _SVK_COEFFICIENTS = np.array([c for _, c in _SVK_MONOMIALS], dtype=float)
 _SVK_EXPONENTS_C = np.ascontiguousarray(_SVK_EXPONENTS, dtype=np.intc)      # gebt_points.c's table
+_B_C_THETA = np.array([-1.0, 1.0, 1.0])        # the section rotations (b, c, θ) from ψ = Hδc reversed: (−ψ₂, ψ₁, ψ₀)
 
 
 def _monomial_derivative_tables(P):
@@ -380,8 +383,8 @@ class GEBT(BeamModel):
     # (wm_derivatives, strain_derivatives; the default); "jets": the same energies differentiated by
     # jets (jet.py), kept as the oracle of the closed forms (tests/test_gebt_oracle.py)
     differentiation = "closed"
-    #: on the closed path, the residual's and tangent's point derivatives from gebt_points.c where it can
-    #: be built (models/beams/compiled.py), else from the numpy forms below (the same to round-off)
+    #: on the closed path, the residual's, tangent's, mass and gyroscopic point derivatives from gebt_points.c
+    #: where it can be built (models/beams/compiled.py), else from the numpy forms below (the same to round-off)
     compiled = True
 
     def _setup(self, degree=2, sectional_law=None, strain_points=None, inertia_points=None, tip_mass=None,
@@ -955,7 +958,7 @@ class GEBT(BeamModel):
             P = np.dot(Om, Om) * np.eye(3) - np.outer(Om, Om)
             spin = int(self.effects.spin_softening)
             for pts in self.inertia_sets:
-                lib.gebt_centrifugal_elements(*self._inertia_arguments(pts), nl // 6, x, P.ctypes.data, spin,
+                lib.gebt_centrifugal_elements(*self._inertia_arguments(pts)["centrifugal"], nl // 6, x, P.ctypes.data, spin,
                                               int(hessian), -1.0, r, k)
         return re, ke
 
@@ -986,9 +989,10 @@ class GEBT(BeamModel):
         return args
 
     def _inertia_arguments(self, pts):
-        """gebt_centrifugal_elements' leading arguments for inertia set `pts`: its elements, points, shape
-        values N (its B maps each node's [u, c] by N alone), weights, and per point m, J_A, η (NULL where
-        all on the line) and X = x₀ − p, contiguous, kept."""
+        """gebt_points.c's arguments for inertia set `pts`: its elements, points, shape values N (its B maps
+        each node's [u, c] by N alone), weights, and per point m, J_A, I₀, η (NULL where all on the line) and
+        X = x₀ − p, contiguous, kept: {"centrifugal": the leading arguments of gebt_centrifugal_elements,
+        "inertia": those of gebt_inertia_elements}."""
         kept = getattr(self, "_inertia_kept", {})
         key = (id(pts), self.axis_point.tobytes())
         if key in kept and kept[key][0] is pts:
@@ -1001,14 +1005,29 @@ class GEBT(BeamModel):
             raise ValueError("an inertia set whose B is not N_a times the identity per node")
         X = np.stack(np.broadcast_arrays(pts.s - self.axis_point[0], -self.axis_point[1] + 0.0 * pts.s,
                                          -self.axis_point[2] + 0.0 * pts.s), axis=-1)
-        arrays = [np.ascontiguousarray(pts.elements, dtype=np.intc)] + [
-            None if a is None else np.ascontiguousarray(a, dtype=float)
-            for a in (N, pts.w, pts.m, pts.JA, pts.eta if pts.offset else None, X)]
-        ptr = _compiled.pointer
-        args = (pts.elements.size, ptr(arrays[0]), pts.w.size) + tuple(ptr(a) for a in arrays[1:])
+        arrays = {"elements": np.ascontiguousarray(pts.elements, dtype=np.intc), **{
+            k: None if a is None else np.ascontiguousarray(a, dtype=float)
+            for k, a in (("N", N), ("w", pts.w), ("m", pts.m), ("JA", pts.JA), ("I0", pts.I0),
+                         ("eta", pts.eta if pts.offset else None), ("X", X))}}
+        ptr = {k: _compiled.pointer(a) for k, a in arrays.items()}
+        head = (pts.elements.size, ptr["elements"], pts.w.size, ptr["N"], ptr["w"], ptr["m"])
+        args = {"centrifugal": head + (ptr["JA"], ptr["eta"], ptr["X"]),
+                "inertia": head + (ptr["I0"], ptr["eta"], ptr["X"])}
         kept[key] = (pts, arrays, args)
         self._inertia_kept = kept
         return args
+
+    def _inertia_compiled(self, lib, q, omega=None):
+        """Σ over the inertia sets of the element mass matrices (omega None) or gyroscopic B blocks (the
+        angular velocity omega × axis), assembled: mass_matrix's and gyroscopic_matrix's closed forms by
+        gebt_inertia_elements (gebt_points.c)."""
+        xe = np.ascontiguousarray(self._element_dofs(q), dtype=float)
+        me = np.zeros((self.resolution, self.nloc, self.nloc))
+        Om = np.zeros(3) if omega is None else float(omega) * self.omega_axis
+        for pts in self.inertia_sets:
+            lib.gebt_inertia_elements(*self._inertia_arguments(pts)["inertia"], self.nloc // 6, xe.ctypes.data,
+                                      Om.ctypes.data, int(omega is not None), me.ctypes.data)
+        return self._assemble_matrix(me)
 
     def _potential(self, q, omega, hessian=True):
         q, omega = np.asarray(q, dtype=float), float(omega)
@@ -1066,6 +1085,9 @@ class GEBT(BeamModel):
         q = self.reference_state() if q is None else np.asarray(q, dtype=float)
 
         closed = self.differentiation != "jets"
+        lib = _compiled.library() if closed and self.compiled else None
+        if lib is not None:
+            return self._inertia_compiled(lib, q)
 
         def blocks(pts, z):
             k = wm_derivatives(z[..., 3:6], 0) if closed else None
@@ -1089,6 +1111,10 @@ class GEBT(BeamModel):
         """G = B − Bᵀ with B = ∂g/∂q, g = ∂T/∂q̇ at q̇ = 0:
             g_u = mΩ̃(x₀ − p + u + Rη),   g_c = Hᵀ[I₀* RᵀΩ + m η × Rᵀ(Ω × (x₀ − p + u))]."""
         q = self.reference_state() if q is None else np.asarray(q, dtype=float)
+        lib = _compiled.library() if self.differentiation != "jets" and self.compiled else None
+        if lib is not None:
+            B = self._inertia_compiled(lib, q, omega)
+            return B - B.T
         Om = float(omega) * self.omega_axis
         Ot = np.array([[0, -Om[2], Om[1]], [Om[2], 0, -Om[0]], [-Om[1], Om[0], 0]])
 
@@ -1163,6 +1189,39 @@ class GEBT(BeamModel):
         fit = dict(fixed, a=du[:, 0], v=du[:, 1], w=du[:, 2], b=-psi[:, 2], c=psi[:, 1], theta=psi[:, 0])
         return float(np.real(np.vdot(phi, self.state_mass() @ phi))), fit
 
+    def modes_data(self, vectors):
+        """The labels' data of the modes (columns of `vectors`): on the closed path one product maps them to
+        every inertia point's section motion (_motion_map), which models/labels.describe_motions turns into
+        energy shares and signatures — _section_fits' motions without the dict between; the jets' path
+        through _section_fits."""
+        if self.differentiation == "jets":
+            return super().modes_data(vectors)
+        V = np.asarray(vectors)
+        A, W, root_W = self._motion_map()
+        X = (A.reshape(-1, A.shape[-1]) @ V).reshape(6, -1, V.shape[1])
+        totals = np.real(np.sum(V.conj() * (self.state_mass() @ V), axis=0))
+        return describe_motions(totals, X, W, root_W)
+
+    def _motion_map(self):
+        """(A (6, P, ndofs): the independent coordinates → the motions a, v, w, b, c, θ (models/labels.MOTIONS)
+        at the P inertia points at the current state, their weights W (6, P) and √W), kept with the state:
+        (a, v, w) = Fᵀu, (θ, c, −b) = Fᵀ H δc."""
+        Z, HtF, F, fixed = self._section_fit_maps()
+        kept = getattr(self, "_motion_kept", None)
+        if kept is not None and kept[0] is HtF:
+            return kept[1]
+        static = getattr(self, "_motion_static", None)
+        if static is None:
+            Zf = self._section_fit_static()[4].reshape(-1, 6, self.ndofs)
+            A = np.zeros((6,) + Zf.shape[:1] + (self.ndofs,))
+            A[:3] = np.einsum("ij,pin->jpn", F, Zf[:, :3])
+            W = np.stack([fixed["m"], fixed["m"], fixed["m"], fixed["Iy"], fixed["Iz"], fixed["Iy"] + fixed["Iz"]])
+            static = self._motion_static = (A, np.ascontiguousarray(Zf[:, 3:]), W, np.sqrt(W))
+        A, Zc, W, root_W = static
+        A[3:] = np.swapaxes(np.swapaxes(HtF[:, :, ::-1] * _B_C_THETA, -1, -2) @ Zc, 0, 1)   # b = −ψ₂, c = ψ₁, θ = ψ₀
+        self._motion_kept = (HtF, (A, W, root_W))
+        return A, W, root_W
+
     def _section_fits(self, vectors):
         """_section_fit of every column of `vectors` in one product per map (the closed-form path)."""
         if self.differentiation == "jets":
@@ -1186,14 +1245,20 @@ class GEBT(BeamModel):
         if cached is not None and np.array_equal(cached[0], q):
             return cached[1]
         Z, F, fixed, Zc, _ = self._section_fit_static()
-        c = (Zc @ self._expand(q)).reshape(-1, 3)                          # c at every inertia point
-        maps = (Z, np.swapaxes(wm_derivatives(c, 0)["H"], -1, -2) @ F, F, fixed)
+        c = (Zc @ q).reshape(-1, 3)                                        # c at every inertia point
+        lib = _compiled.library() if self.compiled else None
+        if lib is None:
+            H = wm_derivatives(c, 0)["H"]
+        else:
+            H = np.empty(c.shape + (3,))
+            lib.gebt_material_tangent(c.shape[0], c.ctypes.data, H.ctypes.data)
+        maps = (Z, np.swapaxes(H, -1, -2) @ F, F, fixed)
         self._fit_maps = (np.array(q), maps)
         return maps
 
     def _section_fit_static(self):
-        """(Z, F, the points' s, m w, J_yy w, J_zz w, Zc: all coordinates → c at the points, Zf: the
-        independent coordinates → [u, c] there) of _section_fit_maps and _section_fits."""
+        """(Z, F, the points' s, m w, J_yy w, J_zz w, Zc: the independent coordinates → c at the points, Zf:
+        → [u, c] there) of _section_fit_maps and _section_fits."""
         kept = getattr(self, "_fit_static", None)
         if kept is not None:
             return kept
@@ -1211,7 +1276,7 @@ class GEBT(BeamModel):
                          ("Iz", J[:, 2, 2] * w)):
                 parts[k].append(v)
         Z = np.concatenate(Zs)
-        Zc = np.ascontiguousarray(Z.reshape(-1, 6, self.nfull)[:, 3:].reshape(-1, self.nfull))
+        Zc = np.ascontiguousarray(Z.reshape(-1, 6, self.nfull)[:, 3:].reshape(-1, self.nfull)[:, self.free])
         self._fit_static = (Z, F, {k: np.concatenate(v) for k, v in parts.items()}, Zc,
                             np.ascontiguousarray(Z[:, self.free]))
         return self._fit_static

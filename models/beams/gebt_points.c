@@ -414,3 +414,155 @@ void gebt_centrifugal_elements(int Ep, const int *elements, int Q, const double 
         }
     }
 }
+
+/* The kinetic energy's matrices per point z = [u, c]: with_gyro = 0, the mass block M = d2T/dq.dq.
+ *   M_uu = m 1,  M_cc = H^T I0 H,  M_uc = -m R eta~ H (and its transpose);
+ * with_gyro = 1, B = dg/dq of g = dT/dq. at q. = 0 (G = B - B^T once assembled):
+ *   g_u = m Om~(x0 - p + u + R eta),  g_c = H^T [I0 R^T Om + m eta x R^T(Om x (x0 - p + u))],
+ *   B_uu = m Om~,  B_cc[:, k] = dH_k^T w + H^T I0 dR_k^T Om  (w = I0 R^T Om), and with eta:
+ *   B_uc[:, k] += m Om~ dR_k eta,  B_cu += m H^T eta~ R^T Om~,  B_cc[:, k] += dH_k^T v + m H^T eta~ dR_k^T (Om x X)
+ *   (v = m eta~ R^T (Om x X), X = x0 - p + u).  Om~ is the skew matrix of Om. */
+static void inertia_point(const double *z, double mq, const double *I0, const double *e, const double *x0,
+                          const double *Om, int with_gyro, double *B)
+{
+    wm_t k;
+    const double *u = z, *c = z + 3;
+    wm_derivatives(c, with_gyro ? 1 : 0, 1, &k);
+    memset(B, 0, 36 * sizeof(double));
+    double Ot[9] = {0.0, -Om[2], Om[1], Om[2], 0.0, -Om[0], -Om[1], Om[0], 0.0};
+    double et[9] = {0};
+    if (e) {
+        et[1] = -e[2]; et[2] = e[1]; et[3] = e[2]; et[5] = -e[0]; et[6] = -e[1]; et[7] = e[0];
+    }
+    if (!with_gyro) {
+        for (int i = 0; i < 3; i++) B[6 * i + i] = mq;
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) {
+                double s = 0.0;
+                for (int a = 0; a < 3; a++)
+                    for (int b = 0; b < 3; b++) s += k.H[3 * a + i] * I0[3 * a + b] * k.H[3 * b + j];
+                B[6 * (3 + i) + 3 + j] = s;
+            }
+        if (e)
+            for (int i = 0; i < 3; i++)
+                for (int j = 0; j < 3; j++) {
+                    double s = 0.0;
+                    for (int a = 0; a < 3; a++)
+                        for (int b = 0; b < 3; b++) s += k.R[3 * i + a] * et[3 * a + b] * k.H[3 * b + j];
+                    B[6 * i + 3 + j] = -mq * s;
+                    B[6 * (3 + j) + i] = -mq * s;
+                }
+        return;
+    }
+    double RtO[3], w[3];
+    for (int j = 0; j < 3; j++) {
+        double s = 0.0;
+        for (int i = 0; i < 3; i++) s += Om[i] * k.R[3 * i + j];
+        RtO[j] = s;
+    }
+    for (int i = 0; i < 3; i++) {
+        double s = 0.0;
+        for (int j = 0; j < 3; j++) s += I0[3 * i + j] * RtO[j];
+        w[i] = s;
+    }
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) B[6 * i + j] = mq * Ot[3 * i + j];
+    for (int t = 0; t < 3; t++) {
+        double dRtO[3], IdRtO[3];
+        for (int j = 0; j < 3; j++) {
+            double s = 0.0;
+            for (int a = 0; a < 3; a++) s += Om[a] * k.dR[9 * t + 3 * a + j];
+            dRtO[j] = s;
+        }
+        for (int a = 0; a < 3; a++) {
+            double s = 0.0;
+            for (int b = 0; b < 3; b++) s += I0[3 * a + b] * dRtO[b];
+            IdRtO[a] = s;
+        }
+        for (int i = 0; i < 3; i++) {
+            double s = 0.0;
+            for (int a = 0; a < 3; a++) s += w[a] * k.dH[9 * t + 3 * a + i] + k.H[3 * a + i] * IdRtO[a];
+            B[6 * (3 + i) + 3 + t] = s;
+        }
+    }
+    if (!e) return;
+    double X[3] = {x0[0] + u[0], x0[1] + u[1], x0[2] + u[2]}, OX[3], y[3], v[3];
+    for (int i = 0; i < 3; i++) {
+        double s = 0.0;
+        for (int j = 0; j < 3; j++) s += Ot[3 * i + j] * X[j];
+        OX[i] = s;
+    }
+    for (int a = 0; a < 3; a++) {
+        double s = 0.0;
+        for (int j = 0; j < 3; j++) s += k.R[3 * j + a] * OX[j];
+        y[a] = s;
+    }
+    for (int a = 0; a < 3; a++) {
+        double s = 0.0;
+        for (int b = 0; b < 3; b++) s += et[3 * a + b] * y[b];
+        v[a] = mq * s;
+    }
+    for (int t = 0; t < 3; t++)
+        for (int i = 0; i < 3; i++) {
+            double s = 0.0;
+            for (int j = 0; j < 3; j++)
+                for (int l = 0; l < 3; l++) s += Ot[3 * i + j] * k.dR[9 * t + 3 * j + l] * e[l];
+            B[6 * i + 3 + t] += mq * s;
+        }
+    for (int i = 0; i < 3; i++)
+        for (int l = 0; l < 3; l++) {
+            double s = 0.0;
+            for (int a = 0; a < 3; a++)
+                for (int b = 0; b < 3; b++)
+                    for (int j = 0; j < 3; j++) s += k.H[3 * a + i] * et[3 * a + b] * k.R[3 * j + b] * Ot[3 * j + l];
+            B[6 * (3 + i) + l] += mq * s;
+        }
+    for (int t = 0; t < 3; t++)
+        for (int i = 0; i < 3; i++) {
+            double s = 0.0;
+            for (int a = 0; a < 3; a++) {
+                s += k.dH[9 * t + 3 * a + i] * v[a];
+                for (int b = 0; b < 3; b++)
+                    for (int j = 0; j < 3; j++) s += mq * k.H[3 * a + i] * et[3 * a + b] * k.dR[9 * t + 3 * j + b] * OX[j];
+            }
+            B[6 * (3 + i) + 3 + t] += s;
+        }
+}
+
+/* ke += sum_q w_q B^T A B over the Ep elements `elements` of an inertia set, A the mass block (with_gyro = 0)
+ * or the gyroscopic B block (with_gyro = 1) of inertia_point.  Per point: m, I0 (9), eta (3, or NULL),
+ * X = x0 - p (3); Om (3) the angular velocity. */
+void gebt_inertia_elements(int Ep, const int *elements, int Q, const double *N, const double *w,
+                           const double *m, const double *I0, const double *eta, const double *X, int nn,
+                           const double *xe, const double *Om, int with_gyro, double *ke)
+{
+    int nl = 6 * nn;
+    for (int e = 0; e < Ep; e++) {
+        const double *x = xe + (size_t)elements[e] * nl;
+        double *kk = ke + (size_t)elements[e] * nl * nl;
+        for (int q = 0; q < Q; q++) {
+            const double *Nq = N + q * nn;
+            double z[6] = {0}, A[36];
+            for (int a = 0; a < nn; a++)
+                for (int i = 0; i < 6; i++) z[i] += Nq[a] * x[6 * a + i];
+            int pt = e * Q + q;
+            inertia_point(z, m[pt], I0 + 9 * pt, eta ? eta + 3 * pt : NULL, X + 3 * pt, Om, with_gyro, A);
+            for (int a = 0; a < nn; a++)
+                for (int b = 0; b < nn; b++) {
+                    double NN = w[q] * Nq[a] * Nq[b];
+                    for (int I = 0; I < 6; I++)
+                        for (int J = 0; J < 6; J++) kk[(6 * a + I) * nl + 6 * b + J] += NN * A[6 * I + J];
+                }
+        }
+    }
+}
+
+/* H(c) (the material tangent, omega* = H c.) at n points c (n x 3): H (n x 9). */
+void gebt_material_tangent(int n, const double *c, double *H)
+{
+    wm_t k;
+    for (int q = 0; q < n; q++) {
+        wm_derivatives(c + 3 * q, 0, 1, &k);
+        memcpy(H + 9 * q, k.H, 9 * sizeof(double));
+    }
+}
