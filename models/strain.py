@@ -13,11 +13,17 @@ import numpy as np
 
 
 def largest_principal(E):
-    """max |λ_i| over the symmetric 3×3 tensors E (…, 3, 3); 0 for none."""
+    """max |λ_i| over the symmetric 3×3 tensors E (…, 3, 3); 0 for none.  Where every E has only its first
+    row and column (the beams' fibre strains: E₁₁ = a, E₁₂ = b, E₁₃ = c), in closed form: the principal
+    values are 0 and (a ± √(a² + 4(b² + c²)))/2, the largest in size (|a| + √(a² + 4(b² + c²)))/2."""
     E = np.asarray(E, dtype=float).reshape(-1, 3, 3)
     if E.shape[0] == 0:
         return 0.0
-    return float(np.max(np.abs(np.linalg.eigvalsh(0.5 * (E + np.swapaxes(E, 1, 2))))))
+    S = 0.5 * (E + np.swapaxes(E, 1, 2))
+    if not S[:, 1:, 1:].any():
+        a, b, c = S[:, 0, 0], S[:, 0, 1], S[:, 0, 2]
+        return float(np.max(0.5 * (np.abs(a) + np.sqrt(a * a + 4.0 * (b * b + c * c)))))
+    return float(np.max(np.abs(np.linalg.eigvalsh(S))))
 
 
 def reference_cell_points(tdim):

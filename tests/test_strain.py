@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from conftest import run_cli
-from rotblade.examples import OMEGA0, paper_scene, run_study, write_toml
+from rotblade.examples import OMEGA0, paper_model, paper_scene, run_study, write_toml
 from rotblade.hard_cases import rotating_bar_root_strain
 from rotblade.limits import LARGE_STRAIN, strain_warnings
 
@@ -135,3 +135,32 @@ def test_compat_evaluate_gives_points_by_row_major_components():
     x = points * np.array([1.0, 2.0, 3.0])                                        # the cell's own points
     np.testing.assert_allclose(v[0].reshape(9, 3, 3), x[:, :, None] + 10 * np.arange(3)[None, None, :],
                                atol=1e-12)
+
+
+def test_largest_principal_of_fibre_strains_in_closed_form():
+    """Tensors with only a first row and column (the beams' fibre strains) take the closed form
+    (|a| + √(a² + 4(b² + c²)))/2: equal to the symmetric eigen solve's to 1e-15 relative, either sign of a."""
+    from rotblade.models.strain import largest_principal
+    rng = np.random.default_rng(5)
+    for scale in (1e-8, 1e-3, 0.3):
+        E = np.zeros((50, 3, 3))
+        E[:, 0, :] = scale * rng.standard_normal((50, 3))
+        E[:, :, 0] = E[:, 0, :]
+        full = float(np.max(np.abs(np.linalg.eigvalsh(E))))
+        assert abs(largest_principal(E) - full) <= 1e-15 * full
+        E[7, 1, 2] = E[7, 2, 1] = 1e-30 * scale           # a full tensor: the eigen solve
+        assert abs(largest_principal(E) - float(np.max(np.abs(np.linalg.eigvalsh(E))))) <= 1e-15 * full
+
+
+def test_gebt_strain_compiled_or_not():
+    """GEBT's max_strain at a random state: from the compiled sectional strains and from the numpy ones,
+    the same to 1e-13."""
+    from rotblade.models.beams import compiled
+    assert compiled.library() is not None, compiled.reason()
+    m = paper_model("gebt", resolution=4, degree=3)
+    rng = np.random.default_rng(2)
+    m.x.setArray(1e-3 * rng.standard_normal(m.ndofs))
+    fast = m.max_strain()
+    m.compiled = False
+    slow = m.max_strain()
+    assert fast > 0 and abs(fast - slow) <= 1e-13 * slow

@@ -31,6 +31,7 @@ _SIGNATURES = {
                                   _P, _P],
     "gebt_inertia_elements": [_I, _P, _I, _P, _P, _P, _P, _P, _P, _I, _P, _P, _I, _P],
     "gebt_material_tangent": [_I, _P, _P],
+    "gebt_strains": [_I, _P, _P],
 }
 
 

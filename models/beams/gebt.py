@@ -615,8 +615,14 @@ class GEBT(BeamModel):
             self._strain_probe = (B, co * yp - si * zp, si * yp + co * zp)
         B, y, zz = self._strain_probe
         z = np.einsum("qvn,en->eqv", B, self._element_dofs(np.asarray(q, dtype=float))).reshape(-1, 9)
+        lib = _compiled.library() if self.compiled and self.differentiation != "jets" else None
         if self.differentiation == "jets":
             g1, g2, g3, k1, k2, k3 = self.sectional_strains(z[:, 0:3].T, z[:, 3:6].T, z[:, 6:9].T)
+        elif lib is not None:
+            z = np.ascontiguousarray(z)
+            eps = np.empty((z.shape[0], 6))
+            lib.gebt_strains(z.shape[0], z.ctypes.data, eps.ctypes.data)
+            g1, g2, g3, k1, k2, k3 = eps.T
         else:
             g1, g2, g3, k1, k2, k3 = self.strain_derivatives(z, 0)[0].T
         e = g1 + k2 * zz - k3 * y                                   # (section points, strain points)
@@ -955,11 +961,10 @@ class GEBT(BeamModel):
             lib.gebt_strain_elements(E, nl // 6, *self._strain_arguments(), x, int(hessian), r, k)
         if omega != 0.0:
             Om = omega * self.omega_axis
-            P = np.dot(Om, Om) * np.eye(3) - np.outer(Om, Om)
             spin = int(self.effects.spin_softening)
             for pts in self.inertia_sets:
-                lib.gebt_centrifugal_elements(*self._inertia_arguments(pts)["centrifugal"], nl // 6, x, P.ctypes.data, spin,
-                                              int(hessian), -1.0, r, k)
+                lib.gebt_centrifugal_elements(*self._inertia_arguments(pts)["centrifugal"], nl // 6, x,
+                                              Om.ctypes.data, spin, int(hessian), -1.0, r, k)
         return re, ke
 
     def _strain_arguments(self):

@@ -383,13 +383,16 @@ void gebt_strain_elements(int E, int nn, int Q, const double *N, const double *d
 
 /* re, ke += sign x the centrifugal energy's element gradient and Hessian over the Ep elements `elements`
  * (the set's e-th at elements[e]).  Per point (Ep x Q): m, J_A (9), eta (3, or NULL: none), X = x0 - p (3);
- * P = Om~^T Om~ (9). */
+ * Om (3) the angular velocity (P = Om~^T Om~ = |Om|^2 1 - Om Om^T). */
 void gebt_centrifugal_elements(int Ep, const int *elements, int Q, const double *N, const double *w,
                                const double *m, const double *JA, const double *eta, const double *X, int nn,
-                               const double *xe, const double *P, int spin, int hessian, double sign,
+                               const double *xe, const double *Om, int spin, int hessian, double sign,
                                double *re, double *ke)
 {
     int nl = 6 * nn;
+    double P[9], oo = Om[0] * Om[0] + Om[1] * Om[1] + Om[2] * Om[2];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) P[3 * i + j] = oo * kd(i, j) - Om[i] * Om[j];
     for (int e = 0; e < Ep; e++) {
         const double *x = xe + (size_t)elements[e] * nl;
         double *r = re + (size_t)elements[e] * nl, *kk = hessian ? ke + (size_t)elements[e] * nl * nl : NULL;
@@ -564,5 +567,26 @@ void gebt_material_tangent(int n, const double *c, double *H)
     for (int q = 0; q < n; q++) {
         wm_derivatives(c + 3 * q, 0, 1, &k);
         memcpy(H + 9 * q, k.H, 9 * sizeof(double));
+    }
+}
+
+/* The sectional strains eps = [Gamma; kappa] (6) at n points z = [u', c, c'] (n x 9):
+ * Gamma = u' + (R - 1)^T (E1 + u'), kappa = H(c) c'. */
+void gebt_strains(int n, const double *z, double *eps)
+{
+    wm_t k;
+    for (int q = 0; q < n; q++) {
+        const double *up = z + 9 * q, *c = up + 3, *cp = up + 6;
+        double a[3] = {up[0] + 1.0, up[1], up[2]}, *e = eps + 6 * q;
+        wm_derivatives(c, 0, 1, &k);
+        for (int i = 0; i < 3; i++) {
+            double s = 0.0, t = 0.0;
+            for (int j = 0; j < 3; j++) {
+                s += a[j] * k.D[3 * j + i];
+                t += k.H[3 * i + j] * cp[j];
+            }
+            e[i] = up[i] + s;
+            e[3 + i] = t;
+        }
     }
 }
