@@ -379,7 +379,7 @@ def page(P, R):
         f"| GEBT full physics ≤ 3 × one dense LAPACK solve of the linearisation | CPU {on['cpu_ms_median']:.1f} ms "
         f"vs {rows[dense]['cpu_ms_median']:.2f} ms (scipy.linalg.eig, {2 * on['ndofs']}×{2 * on['ndofs']} pencil, with "
         f"vectors): ratio **{r_dense[0]:.1f}** ({r_dense[1]:.1f}–{r_dense[2]:.1f}) | {verdict(r_dense[0] <= 3.0)} | "
-        f"eigen alone is {on['eigen_cpu_ms']:.1f} CPU ms (rotblade's dense path up to 50 DOFs: the Hermitian form of the "
+        f"eigen alone is {on['eigen_cpu_ms']:.1f} CPU ms (rotblade's dense path up to 80 DOFs: the Hermitian form of the "
         f"gyroscopic problem, by the real route (TᵀT), {on['eigen_cpu_ms'] / rows[dense]['cpu_ms_median']:.2f} × the dense solve); the rest is equilibrium + operators + "
         "labels |")
     # 2. labels in the default sweep

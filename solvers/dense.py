@@ -38,8 +38,8 @@ and iT is Hermitian: its eigenvalues are ±1/ω, real, the system is gyroscopica
 (λ = ±iω; the theorem that K > 0 makes it so), and the largest n_modes of them — the lowest
 frequencies, to relative accuracy — come from one real symmetric eigensolve of TᵀT and a small
 Hermitian Rayleigh–Ritz (or, where that subspace is not invariant, a partial Hermitian ?heevr of iT).
-Its cost grows as (2n)³: at 36 DOFs it took 0.6× the time of ARPACK's shift-invert on the same
-pencil, beyond ≈ 50 DOFs more (solvers.eigen.GYROSCOPIC_DENSE_MAX).  Where K or M is not
+Its cost grows as (2n)³: at 54 DOFs it took 0.69× the time of ARPACK's shift-invert on the same
+pencil, beyond ≈ 80 DOFs more (solvers.eigen.GYROSCOPIC_DENSE_MAX).  Where K or M is not
 positive definite (a divergent or unstable state) or G is not skew, the call says so
 (`NotGyroscopic`) and solvers.eigen falls back to the general linearisation.
 """

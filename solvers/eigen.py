@@ -144,9 +144,9 @@ class ModeSet:
 
 
 #: up to this many DOFs the dense path solves a gyroscopic problem as the Hermitian iT (solvers/dense.py):
-#: its O((2n)³) eigensolve costs 0.6× ARPACK's shift-invert at 36 DOFs, 0.9× at 48, 1.1× at 54, 1.7× at 72
-#: and 6.6× at 204 (CPU time, paper blade at ω0, 6 modes, one BLAS thread, loaded machine)
-GYROSCOPIC_DENSE_MAX = 50
+#: by its real route (TᵀT) it costs 0.69× ARPACK's shift-invert at 54 DOFs, 0.93× at 72, 1.28× at 90 and
+#: 2.5× at 144 (CPU time, GEBT p = 3 on the paper blade at ω0, 6 modes, one BLAS thread, quiet machine)
+GYROSCOPIC_DENSE_MAX = 80
 
 #: numpy operators up to this size take the dense path (scipy), larger ones go to SLEPc
 DENSE_MAX = 2000
