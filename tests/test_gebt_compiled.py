@@ -69,3 +69,20 @@ def test_without_the_library_the_numpy_forms_serve(fresh, fault, why):
     assert compiled.library() is not None, compiled.reason()
     f1, _ = _frequencies(True, OMEGA0)
     assert np.max(np.abs(f1 - f0) / f0) <= 1e-10
+
+
+@pytest.mark.parametrize("elements", [8, 32])
+def test_finer_meshes_agree_to_their_round_off_bound(elements):
+    """On finer meshes the lowest frequency is known only to ε‖K‖∞/(ω₁²‖M‖∞) (3.9e-8 at 8 cubic elements,
+    6.2e-7 at 32: axial stiffness against the first flap's): any two orders of the same arithmetic differ
+    within it (compiled and numpy measured 2.5e-9 and 3.6e-8 at Ω = 0), whatever their agreement at the
+    paper's 72 DOFs."""
+    out = {}
+    for use in (True, False):
+        m = paper_model("gebt", effects=Effects(), resolution=elements, degree=3)
+        m.compiled = use
+        res = SpeedSolver(m, 6).solve(0.0, None)
+        out[use] = np.array([md.frequency_rad_s for md in res.modes])
+    K, _, M = m.operators(0.0)
+    bound = np.finfo(float).eps * np.abs(K).sum(1).max() / np.abs(M).sum(1).max() / out[False] ** 2
+    assert np.all(np.abs(out[True] - out[False]) / out[False] <= bound)
