@@ -263,6 +263,29 @@ def _petsc_types_ok(petsc_args):
     return not bad and not not_numbers and not conflicts
 
 
+def _amg_shift_ok(scene, petsc_args):
+    """False (after one line per model) if a model of the scene solves by AMG (linear_solver = "amg") with
+    Coriolis at some speed while the options put the PEP's target off 0: the AMG path's CG needs the
+    symmetric P(0) = K, and P(σ) = K + σG + σ²M is not (solvers/eigen.py SYMMETRIC_ONLY).  Refused here,
+    before anything is computed, instead of failing at every speed."""
+    amg = [m for m in scene.models if m.options.get("linear_solver") == "amg"]
+    if not amg or not any(scene.effects.needs_gyroscopic(w) for w in scene.rotation.speeds):
+        return True
+    from petsc4py import PETSc
+    from rotblade.models.fem import FiniteElementModel
+    from rotblade.solvers.eigen import symmetric_krylov_shift_conflict
+    from rotblade.solvers.options import command_line_options
+    with command_line_options(petsc_args):
+        if not symmetric_krylov_shift_conflict(FiniteElementModel.EIGEN_OPTIONS["amg"]):
+            return True
+        target = PETSc.Options().getString("pep_target")
+    for m in amg if _rank0() else ():
+        _error(f"[model] {m.name}: linear_solver = \"amg\" solves the shift-and-invert by CG, which needs the "
+               f"symmetric P(0) = K; with -pep_target {target} it factors P(σ) = K + σG + σ²M, which the Coriolis "
+               f"matrix makes non-symmetric: use linear_solver = \"direct\" or -pep_target 0")
+    return False
+
+
 def warn_unused(names):
     """One warning line per PETSc/SLEPc option of the command line that no solver read."""
     from petsc4py import PETSc
@@ -333,7 +356,7 @@ def run(args, petsc_args):
     from mpi4py import MPI
     out = Path(args.out or scene.output_directory)
     modes_out = args.modes_out and Path(args.modes_out)
-    if not _petsc_types_ok(petsc_args):
+    if not _petsc_types_ok(petsc_args) or not _amg_shift_ok(scene, petsc_args):
         return 2
     if not _writable([out, modes_out], MPI.COMM_WORLD):
         return EXIT_NOT_WRITABLE

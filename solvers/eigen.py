@@ -396,6 +396,16 @@ def nonsymmetric_shift_conflicts(defaults=PEP_DEFAULTS):
             if opts.hasName(key) and opts.getString(key) in symmetric]
 
 
+def symmetric_krylov_shift_conflict(options):
+    """Whether a model whose own eigen `options` solve the shift-and-invert by a symmetric-only Krylov method
+    (the AMG path's CG) meets a PEP target σ ≠ 0 in the options database, which does not override that
+    method: P(σ) is not symmetric and nothing replaces the CG exactly (SYMMETRIC_ONLY).  rotblade/cli.py
+    refuses it before anything is computed; _pep_defaults raises it for a library caller."""
+    defaults = {**PEP_DEFAULTS, **options}
+    return (_pep_shift_is_nonsymmetric(defaults) and defaults.get("st_ksp_type") in SYMMETRIC_ONLY["st_ksp_type"][0]
+            and not PETSc.Options().hasName("st_ksp_type"))
+
+
 def _pep_defaults(options):
     """PEP_DEFAULTS under the model's `options`; about a target σ ≠ 0 the UFL models' LDLᵀ (for the symmetric
     P(0) = K) gives way to the LU, and their AMG path's CG is an EigenSolveError (SYMMETRIC_ONLY)."""
@@ -403,7 +413,7 @@ def _pep_defaults(options):
     if _pep_shift_is_nonsymmetric(defaults):
         if defaults.get("st_pc_type") in SYMMETRIC_ONLY["st_pc_type"][0]:
             defaults["st_pc_type"] = SYMMETRIC_ONLY["st_pc_type"][1]
-        if defaults.get("st_ksp_type") in SYMMETRIC_ONLY["st_ksp_type"][0] and not PETSc.Options().hasName("st_ksp_type"):
+        if symmetric_krylov_shift_conflict(options):
             raise EigenSolveError(
                 f"SLEPc PEP: the model solves its shift-and-invert by {defaults['st_ksp_type'].upper()} (the AMG path), "
                 "which needs the symmetric P(0) = K; about the target σ ≠ 0, P(σ) = K + σG + σ²M is not "

@@ -118,6 +118,11 @@ FAULT_CASES = [
                                                    "env": {"PETSC_OPTIONS": "-pep_target 5 -st_ksp_type cg"}}, 2,
      "CG asked for the same non-symmetric solve, in the PETSC_OPTIONS variable", "PETSc option -st_ksp_type cg "
      "(from PETSC_OPTIONS or a PETSc options file): needs a symmetric matrix, and with -pep_target 5"),
+    ("amg-nonzero-shift", {"scene": {"model": [{**SOLID[0], "linear_solver": "amg"}]},
+                           "args": ["-pep_target", "10"]}, 2,
+     "the AMG path (CG in the shift-and-invert) with a PEP target σ ≠ 0, where P(σ) is not symmetric: refused "
+     "up front, naming the model's key, instead of failing at every speed",
+     "[model] solid3d: linear_solver = \"amg\" solves the shift-and-invert by CG"),
     # -- the Campbell diagram: user text is text, a plot never changes the status of results
     ("title-mathtext", {"scene": {"title": "$\\frac$"}, "files": ["out/campbell.png"]}, 0,
      "a title that is bad mathtext is drawn as it is written", ""),
