@@ -111,6 +111,41 @@ static void polynomial(int nmono, const int *P, const double *K, const double *x
     }
 }
 
+/* eps = [Gamma; kappa] at z = [u', c, c'] from R - 1 = k->D and H = k->H at c:
+ * Gamma = u' + (R - 1)^T (E1 + u'), kappa = H c'. */
+static void sectional_strains(const double *z, const wm_t *k, double *eps)
+{
+    const double *up = z, *cp = z + 6;
+    double a[3] = {up[0] + 1.0, up[1], up[2]};
+    for (int i = 0; i < 3; i++) {
+        double s = 0.0, t = 0.0;
+        for (int j = 0; j < 3; j++) {
+            s += a[j] * k->D[3 * j + i];
+            t += k->H[3 * i + j] * cp[j];
+        }
+        eps[i] = up[i] + s;
+        eps[3 + i] = t;
+    }
+}
+
+/* out (n x n) = A^T h A (add = 0) or out += A^T h A (add = 1), A (m x n), h (m x m), m n <= 54. */
+static void congruence(int m, int n, const double *A, const double *h, int add, double *out)
+{
+    double hA[54];
+    for (int i = 0; i < m; i++)
+        for (int v = 0; v < n; v++) {
+            double s = 0.0;
+            for (int j = 0; j < m; j++) s += h[m * i + j] * A[n * j + v];
+            hA[n * i + v] = s;
+        }
+    for (int u = 0; u < n; u++)
+        for (int v = 0; v < n; v++) {
+            double s = 0.0;
+            for (int i = 0; i < m; i++) s += A[n * i + u] * hA[n * i + v];
+            out[n * u + v] = add ? out[n * u + v] + s : s;
+        }
+}
+
 /* Per point z = [u', c, c'] (9): gradient (9) and Hessian (81) of W(eps) = 1/2 eps^T C eps (+ the fibre
  * excess, K != NULL: its nmono coefficients per point, and cs the section's (cos, sin) of theta), by the
  * chain rule grad = J^T W_eps, hess = J^T W_epsps J + sum_i (W_eps)_i d2eps_i. */
@@ -122,15 +157,7 @@ static void strain_point(const double *z, const double *C, int nmono, const int 
         const double *up = z, *c = up + 3, *cp = up + 6;
         wm_derivatives(c, hessian ? 2 : 1, 1, &k);
         double a[3] = {up[0] + 1.0, up[1], up[2]}, eps[6], J[54];
-        for (int i = 0; i < 3; i++) {
-            double s = 0.0, t = 0.0;
-            for (int j = 0; j < 3; j++) {
-                s += a[j] * k.D[3 * j + i];
-                t += k.H[3 * i + j] * cp[j];
-            }
-            eps[i] = up[i] + s;
-            eps[3 + i] = t;
-        }
+        sectional_strains(z, &k, eps);
         memset(J, 0, sizeof J);
         for (int i = 0; i < 3; i++)
             for (int m = 0; m < 3; m++) {
@@ -172,21 +199,7 @@ static void strain_point(const double *z, const double *C, int nmono, const int 
                 for (int i = 0; i < 6; i++) s += T[6 * i + b] * gx[i];
                 g[b] += s;
             }
-            if (hessian) {
-                double hT[36];
-                for (int i = 0; i < 6; i++)
-                    for (int b = 0; b < 6; b++) {
-                        double s = 0.0;
-                        for (int j = 0; j < 6; j++) s += hx[6 * i + j] * T[6 * j + b];
-                        hT[6 * i + b] = s;
-                    }
-                for (int a2 = 0; a2 < 6; a2++)
-                    for (int b = 0; b < 6; b++) {
-                        double s = 0.0;
-                        for (int i = 0; i < 6; i++) s += T[6 * i + a2] * hT[6 * i + b];
-                        h[6 * a2 + b] += s;
-                    }
-            }
+            if (hessian) congruence(6, 6, T, hx, 1, h);
         }
         for (int v = 0; v < 9; v++) {
             double s = 0.0;
@@ -194,19 +207,7 @@ static void strain_point(const double *z, const double *C, int nmono, const int 
             gr[v] = s;
         }
         if (!hessian) return;
-        double hJ[54];
-        for (int i = 0; i < 6; i++)
-            for (int v = 0; v < 9; v++) {
-                double s = 0.0;
-                for (int j = 0; j < 6; j++) s += h[6 * i + j] * J[9 * j + v];
-                hJ[9 * i + v] = s;
-            }
-        for (int u = 0; u < 9; u++)
-            for (int v = 0; v < 9; v++) {
-                double s = 0.0;
-                for (int i = 0; i < 6; i++) s += J[9 * i + u] * hJ[9 * i + v];
-                hs[9 * u + v] = s;
-            }
+        congruence(6, 9, J, h, 0, hs);
         /* the curvature of the strains, weighted by sigma = W_eps: sG = g[0:3], sK = g[3:6] */
         const double *sG = g, *sK = g + 3;
         for (int j = 0; j < 3; j++)
@@ -576,17 +577,7 @@ void gebt_strains(int n, const double *z, double *eps)
 {
     wm_t k;
     for (int q = 0; q < n; q++) {
-        const double *up = z + 9 * q, *c = up + 3, *cp = up + 6;
-        double a[3] = {up[0] + 1.0, up[1], up[2]}, *e = eps + 6 * q;
-        wm_derivatives(c, 0, 1, &k);
-        for (int i = 0; i < 3; i++) {
-            double s = 0.0, t = 0.0;
-            for (int j = 0; j < 3; j++) {
-                s += a[j] * k.D[3 * j + i];
-                t += k.H[3 * i + j] * cp[j];
-            }
-            e[i] = up[i] + s;
-            e[3 + i] = t;
-        }
+        wm_derivatives(z + 9 * q + 3, 0, 1, &k);
+        sectional_strains(z + 9 * q, &k, eps + 6 * q);
     }
 }
