@@ -129,8 +129,9 @@ def _solve_gyroscopic(K, G, M, n_modes):
     eigenvectors of its 2(n_modes + 1) largest span an invariant subspace of T (the n_modes + 1 lowest
     modes' [φ; λφ] planes) when the cut falls between two distinct θ; the Rayleigh–Ritz of iT on that
     subspace (a Hermitian problem of that size) gives the pairs.  One real LAPACK ?syevd of the 2n × 2n
-    matrix costs 0.45 × the complex ?heevr of iT it replaces (36 DOFs).  Where the subspace is not
-    invariant to INVARIANCE_TOLERANCE (a cluster of equal θ cut in two) the Hermitian solve of iT decides."""
+    matrix costs 0.58 × the complex partial ?heevr of iT it replaces (0.20 vs 0.35 ms at 36 DOFs).  Where
+    the subspace is not invariant to INVARIANCE_TOLERANCE (a cluster of equal θ cut in two) the Hermitian
+    solve of iT decides."""
     n = K.shape[0]
     if n_modes is None:
         n_modes = n
