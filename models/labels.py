@@ -99,7 +99,7 @@ def section_fit(points, displacement, weights, frame, sections=None):
 MOTIONS = ("a", "v", "w", "b", "c", "theta")
 
 
-def _motion_weights(fit):
+def motion_weights(fit):
     """(6, n): the mass weight of each motion of MOTIONS (a, v, w: m; b: J_yy; c: J_zz; θ: J_yy + J_zz)."""
     m, Iy, Iz = fit["m"], fit["Iy"], fit["Iz"]
     return np.stack([m, m, m, Iy, Iz, Iy + Iz])
@@ -140,12 +140,12 @@ def describe_many(totals, fit):
     (models/interface.py)."""
     totals = np.asarray(totals, dtype=float)
     X = np.stack([np.asarray(fit[k]).reshape(fit["m"].size, totals.size) for k in MOTIONS])   # (6, n, k)
-    return describe_motions(totals, X, _motion_weights(fit))
+    return describe_motions(totals, X, motion_weights(fit))
 
 
 def describe_motions(totals, X, W, root_W=None):
     """describe_many's result from the motions X (6, n, k) of k modes at n sections, in MOTIONS' order,
-    their weights W (6, n) (_motion_weights; root_W = √W if the caller keeps it) and the totals (k,)."""
+    their weights W (6, n) (motion_weights; root_W = √W if the caller keeps it) and the totals (k,)."""
     totals = np.asarray(totals, dtype=float)
     if W.shape[1] == 0:
         e = np.zeros((6, totals.size))
@@ -153,24 +153,17 @@ def describe_motions(totals, X, W, root_W=None):
         e = _motion_energies(np.where(totals == 0.0, 1.0, totals), W, X) * (totals != 0.0)
     flap, lag, torsion, axial = ((e[2] + e[4]).tolist(), (e[1] + e[3]).tolist(), e[5].tolist(), e[0].tolist())
     signatures = _signatures(W, X, root_W=root_W)
-    parts = _family_parts_many(signatures)
+    parts = family_parts(signatures)
     return [({Family.FLAP: flap[j], Family.LAG: lag[j], Family.TORSION: torsion[j], Family.AXIAL: axial[j]},
              signatures[:, j], {f: p[:, j] for f, p in parts.items()})
             for j in range(totals.size)]
 
 
-def _family_parts_many(signatures):
-    """family_parts of every column of `signatures` (6k, n) at once: {family: (·, n)}."""
-    a, v, w, b, c, th = signatures.reshape(6, signatures.shape[0] // 6, -1)
-    return {Family.AXIAL: a, Family.LAG: np.concatenate([v, b]), Family.FLAP: np.concatenate([w, c]),
-            Family.TORSION: th}
-
-
-def family_parts(signature):
-    """The signature (signature_from_fit) split into mass-weighted components per family."""
-    signature = np.asarray(signature)
-    k = signature.size // 6
-    a, v, w, b, c, th = (signature[i * k:(i + 1) * k] for i in range(6))
+def family_parts(signatures):
+    """A signature (6k,) (signature_from_fit), or k modes' as columns (6k, n), split into mass-weighted
+    components per family: {family: (·,) or (·, n)}."""
+    signatures = np.asarray(signatures)
+    a, v, w, b, c, th = signatures.reshape((6, signatures.shape[0] // 6) + signatures.shape[1:])
     return {Family.AXIAL: a, Family.LAG: np.concatenate([v, b]), Family.FLAP: np.concatenate([w, c]),
             Family.TORSION: th}
 

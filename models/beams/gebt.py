@@ -44,7 +44,7 @@ import numpy as np
 
 from . import compiled as _compiled, jet
 from .base import BeamModel, gauss_legendre
-from ..labels import describe_motions
+from ..labels import MOTIONS, describe_motions, motion_weights
 from ..sections import pretwist_stiffness, rotate6, span_rotation
 from .section import RectangularSection
 
@@ -615,7 +615,7 @@ class GEBT(BeamModel):
             self._strain_probe = (B, co * yp - si * zp, si * yp + co * zp)
         B, y, zz = self._strain_probe
         z = np.einsum("qvn,en->eqv", B, self._element_dofs(np.asarray(q, dtype=float))).reshape(-1, 9)
-        lib = _compiled.library() if self.compiled and self.differentiation != "jets" else None
+        lib = self._kernels()
         if self.differentiation == "jets":
             g1, g2, g3, k1, k2, k3 = self.sectional_strains(z[:, 0:3].T, z[:, 3:6].T, z[:, 6:9].T)
         elif lib is not None:
@@ -923,7 +923,7 @@ class GEBT(BeamModel):
         """Element gradient and Hessian of Π − T₀ (E, nloc), (E, nloc, nloc): _potential_jets' result
         from the closed-form point derivatives (the default path); of −T₀ alone without `elastic`."""
         xe = self._element_dofs(q)
-        lib = _compiled.library() if self.compiled else None
+        lib = self._kernels()
         if lib is not None:
             return self._potential_compiled(lib, xe, omega, hessian, elastic)
         zs = np.einsum("qvn,en->eqv", self.Bs, xe)
@@ -948,6 +948,11 @@ class GEBT(BeamModel):
                 if ke is not None:
                     ke[pts.elements] = ke[pts.elements] - kc
         return re, ke
+
+    def _kernels(self):
+        """The compiled point derivatives (models/beams/compiled.py) where this model uses them: on the
+        closed path with `compiled` set and a library built; else None (the numpy or jets forms)."""
+        return _compiled.library() if self.compiled and self.differentiation != "jets" else None
 
     def _potential_compiled(self, lib, xe, omega, hessian=True, elastic=True):
         """_potential_closed's element gradient and Hessian from gebt_points.c: the same point derivatives
@@ -1090,7 +1095,7 @@ class GEBT(BeamModel):
         q = self.reference_state() if q is None else np.asarray(q, dtype=float)
 
         closed = self.differentiation != "jets"
-        lib = _compiled.library() if closed and self.compiled else None
+        lib = self._kernels()
         if lib is not None:
             return self._inertia_compiled(lib, q)
 
@@ -1116,7 +1121,7 @@ class GEBT(BeamModel):
         """G = B − Bᵀ with B = ∂g/∂q, g = ∂T/∂q̇ at q̇ = 0:
             g_u = mΩ̃(x₀ − p + u + Rη),   g_c = Hᵀ[I₀* RᵀΩ + m η × Rᵀ(Ω × (x₀ − p + u))]."""
         q = self.reference_state() if q is None else np.asarray(q, dtype=float)
-        lib = _compiled.library() if self.differentiation != "jets" and self.compiled else None
+        lib = self._kernels()
         if lib is not None:
             B = self._inertia_compiled(lib, q, omega)
             return B - B.T
@@ -1184,87 +1189,54 @@ class GEBT(BeamModel):
     def _section_fit(self, phi):
         """The sections' rigid motion at the inertia points (and the tip body's at the tip node):
         translation u and material rotation increment ψ = H(c) δc (a section point ΔX = (0, y, z)
-        moves by ψ × ΔX), in the labelling frame."""
+        moves by ψ × ΔX), in the labelling frame — one column of _motion_map's product."""
         if self.differentiation == "jets":
             return self._section_fit_jets(phi)
-        Z, HtF, F, fixed = self._section_fit_maps()
-        z = (Z @ self._expand(phi, complex)).reshape(-1, 6)                 # [u, δc] at the points
-        du = z[:, :3] @ F
-        psi = (z[:, None, 3:] @ HtF)[:, 0, :]                                # (H δc)ᵀ F
-        fit = dict(fixed, a=du[:, 0], v=du[:, 1], w=du[:, 2], b=-psi[:, 2], c=psi[:, 1], theta=psi[:, 0])
-        return float(np.real(np.vdot(phi, self.state_mass() @ phi))), fit
+        A, fixed, _, _ = self._motion_map()
+        X = A @ phi                                                          # (6, P): a, v, w, b, c, θ
+        return float(np.real(np.vdot(phi, self.state_mass() @ phi))), dict(fixed, **dict(zip(MOTIONS, X)))
 
     def modes_data(self, vectors):
         """The labels' data of the modes (columns of `vectors`): on the closed path one product maps them to
         every inertia point's section motion (_motion_map), which models/labels.describe_motions turns into
-        energy shares and signatures — _section_fits' motions without the dict between; the jets' path
-        through _section_fits."""
+        energy shares and signatures; on the jets' path per mode through _section_fit."""
         if self.differentiation == "jets":
             return super().modes_data(vectors)
         V = np.asarray(vectors)
-        A, W, root_W = self._motion_map()
+        A, _, W, root_W = self._motion_map()
         X = (A.reshape(-1, A.shape[-1]) @ V).reshape(6, -1, V.shape[1])
         totals = np.real(np.sum(V.conj() * (self.state_mass() @ V), axis=0))
         return describe_motions(totals, X, W, root_W)
 
     def _motion_map(self):
-        """(A (6, P, ndofs): the independent coordinates → the motions a, v, w, b, c, θ (models/labels.MOTIONS)
-        at the P inertia points at the current state, their weights W (6, P) and √W), kept with the state:
-        (a, v, w) = Fᵀu, (θ, c, −b) = Fᵀ H δc."""
-        Z, HtF, F, fixed = self._section_fit_maps()
-        kept = getattr(self, "_motion_kept", None)
-        if kept is not None and kept[0] is HtF:
-            return kept[1]
-        static = getattr(self, "_motion_static", None)
-        if static is None:
-            Zf = self._section_fit_static()[4].reshape(-1, 6, self.ndofs)
-            A = np.zeros((6,) + Zf.shape[:1] + (self.ndofs,))
-            A[:3] = np.einsum("ij,pin->jpn", F, Zf[:, :3])
-            W = np.stack([fixed["m"], fixed["m"], fixed["m"], fixed["Iy"], fixed["Iz"], fixed["Iy"] + fixed["Iz"]])
-            static = self._motion_static = (A, np.ascontiguousarray(Zf[:, 3:]), W, np.sqrt(W))
-        A, Zc, W, root_W = static
-        A[3:] = np.swapaxes(np.swapaxes(HtF[:, :, ::-1] * _B_C_THETA, -1, -2) @ Zc, 0, 1)   # b = −ψ₂, c = ψ₁, θ = ψ₀
-        self._motion_kept = (HtF, (A, W, root_W))
-        return A, W, root_W
-
-    def _section_fits(self, vectors):
-        """_section_fit of every column of `vectors` in one product per map (the closed-form path)."""
-        if self.differentiation == "jets":
-            return super()._section_fits(vectors)
-        Z, HtF, F, fixed = self._section_fit_maps()
-        Zf = self._section_fit_static()[4]
-        z = (Zf @ vectors).reshape(-1, 6, vectors.shape[1])                 # [u, δc] at the points, per mode
-        du = F.T @ z[:, :3]
-        psi = np.swapaxes(HtF, -1, -2) @ z[:, 3:]                           # (H δc)ᵀ F
-        fit = dict(fixed, a=du[:, 0], v=du[:, 1], w=du[:, 2], b=-psi[:, 2], c=psi[:, 1], theta=psi[:, 0])
-        totals = np.real(np.sum(vectors.conj() * (self.state_mass() @ vectors), axis=0))
-        return totals, fit
-
-    def _section_fit_maps(self):
-        """What _section_fit needs of the model and its state, kept while the state does not change (the
-        modes of one speed share it): Z, all coordinates → [u, c] at every inertia point (P·6, nfull);
-        Hᵀ F per point at the state (P, 3, 3); F; the points' s, m w, J_yy w, J_zz w.  All but Hᵀ F are
-        the model's, built once."""
+        """(A, the points' data, W, √W) at the current state, kept while it does not change (the modes of one
+        speed share it): A (6, P, ndofs) maps the independent coordinates to the motions a, v, w, b, c, θ
+        (models/labels.MOTIONS) at the P inertia points, (a, v, w) = Fᵀu and (θ, c, −b) = Fᵀ H(c) δc, F the
+        labelling frame; the points' s, m w, J_yy w, J_zz w; W (6, P) their weights (labels.motion_weights)."""
         q = self.q
-        cached = getattr(self, "_fit_maps", None)
-        if cached is not None and np.array_equal(cached[0], q):
-            return cached[1]
-        Z, F, fixed, Zc, _ = self._section_fit_static()
-        c = (Zc @ q).reshape(-1, 3)                                        # c at every inertia point
-        lib = _compiled.library() if self.compiled else None
+        kept = getattr(self, "_motion_kept", None)
+        if kept is not None and np.array_equal(kept[0], q):
+            return kept[1]
+        Au, Zc, F, fixed, W, root_W = self._motion_static()
+        c = (Zc.reshape(-1, Zc.shape[-1]) @ q).reshape(-1, 3)                # c at every inertia point
+        lib = self._kernels()
         if lib is None:
             H = wm_derivatives(c, 0)["H"]
         else:
             H = np.empty(c.shape + (3,))
             lib.gebt_material_tangent(c.shape[0], c.ctypes.data, H.ctypes.data)
-        maps = (Z, np.swapaxes(H, -1, -2) @ F, F, fixed)
-        self._fit_maps = (np.array(q), maps)
+        HtF = np.swapaxes(H, -1, -2) @ F                                     # ψ = (HtF)ᵀ δc
+        A = np.empty((6,) + Au.shape[1:])
+        A[:3] = Au
+        A[3:] = np.swapaxes(np.swapaxes(HtF[:, :, ::-1] * _B_C_THETA, -1, -2) @ Zc, 0, 1)   # b = −ψ₂, c = ψ₁, θ = ψ₀
+        maps = (A, fixed, W, root_W)
+        self._motion_kept = (np.array(q), maps)
         return maps
 
-    def _section_fit_static(self):
-        """(Z, F, the points' s, m w, J_yy w, J_zz w, Zc: the independent coordinates → c at the points, Zf:
-        → [u, c] there) of _section_fit_maps and _section_fits."""
-        kept = getattr(self, "_fit_static", None)
+    def _motion_static(self):
+        """What _motion_map needs of the model alone, built once: Au (3, P, ndofs) the coordinates → Fᵀu,
+        Zc (P, 3, ndofs) → c at the points, F, the points' s, m w, J_yy w, J_zz w, and W, √W."""
+        kept = getattr(self, "_motion_fixed", None)
         if kept is not None:
             return kept
         F = np.column_stack(self.label_frame)                              # blade → (span, lag, flap)
@@ -1274,17 +1246,18 @@ class GEBT(BeamModel):
             Zp = np.zeros((E, Q, 6, self.nfull))
             for e, el in enumerate(pts.elements):
                 Zp[e][:, :, self.dofs_e[el]] = pts.B
-            Zs.append(Zp.reshape(-1, self.nfull))
+            Zs.append(Zp.reshape(-1, 6, self.nfull)[..., self.free])
             J = np.einsum("ai,eqab,bj->eqij", F, pts.JA, F).reshape(-1, 3, 3)   # ρ∫ΔXΔXᵀ dA, label frame
             w = np.broadcast_to(pts.w, pts.s.shape).ravel()
             for k, v in (("s", pts.s.ravel()), ("m", pts.m.ravel() * w), ("Iy", J[:, 1, 1] * w),
                          ("Iz", J[:, 2, 2] * w)):
                 parts[k].append(v)
-        Z = np.concatenate(Zs)
-        Zc = np.ascontiguousarray(Z.reshape(-1, 6, self.nfull)[:, 3:].reshape(-1, self.nfull)[:, self.free])
-        self._fit_static = (Z, F, {k: np.concatenate(v) for k, v in parts.items()}, Zc,
-                            np.ascontiguousarray(Z[:, self.free]))
-        return self._fit_static
+        Z = np.concatenate(Zs)                                             # (P, 6, ndofs): [u, δc] at the points
+        fixed = {k: np.concatenate(v) for k, v in parts.items()}
+        W = motion_weights(fixed)
+        self._motion_fixed = (np.einsum("ij,pin->jpn", F, Z[:, :3]), np.ascontiguousarray(Z[:, 3:]), F, fixed, W,
+                              np.sqrt(W))
+        return self._motion_fixed
 
     def _section_fit_jets(self, phi):
         """_section_fit as it was before the closed forms (H by jets, per mode): the reference of the bench."""
