@@ -419,6 +419,16 @@ void gebt_centrifugal_elements(int Ep, const int *elements, int Q, const double 
     }
 }
 
+/* y = A x (trans = 0) or A^T x (trans = 1), A 3 x 3 row-major. */
+static void mv3(const double *A, int trans, const double *x, double *y)
+{
+    for (int i = 0; i < 3; i++) {
+        double s = 0.0;
+        for (int j = 0; j < 3; j++) s += (trans ? A[3 * j + i] : A[3 * i + j]) * x[j];
+        y[i] = s;
+    }
+}
+
 /* The kinetic energy's matrices per point z = [u, c]: with_gyro = 0, the mass block M = d2T/dq.dq.
  *   M_uu = m 1,  M_cc = H^T I0 H,  M_uc = -m R eta~ H (and its transpose);
  * with_gyro = 1, B = dg/dq of g = dT/dq. at q. = 0 (G = B - B^T once assembled):
@@ -459,30 +469,14 @@ static void inertia_point(const double *z, double mq, const double *I0, const do
         return;
     }
     double RtO[3], w[3];
-    for (int j = 0; j < 3; j++) {
-        double s = 0.0;
-        for (int i = 0; i < 3; i++) s += Om[i] * k.R[3 * i + j];
-        RtO[j] = s;
-    }
-    for (int i = 0; i < 3; i++) {
-        double s = 0.0;
-        for (int j = 0; j < 3; j++) s += I0[3 * i + j] * RtO[j];
-        w[i] = s;
-    }
+    mv3(k.R, 1, Om, RtO);
+    mv3(I0, 0, RtO, w);
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++) B[6 * i + j] = mq * Ot[3 * i + j];
     for (int t = 0; t < 3; t++) {
         double dRtO[3], IdRtO[3];
-        for (int j = 0; j < 3; j++) {
-            double s = 0.0;
-            for (int a = 0; a < 3; a++) s += Om[a] * k.dR[9 * t + 3 * a + j];
-            dRtO[j] = s;
-        }
-        for (int a = 0; a < 3; a++) {
-            double s = 0.0;
-            for (int b = 0; b < 3; b++) s += I0[3 * a + b] * dRtO[b];
-            IdRtO[a] = s;
-        }
+        mv3(k.dR + 9 * t, 1, Om, dRtO);
+        mv3(I0, 0, dRtO, IdRtO);
         for (int i = 0; i < 3; i++) {
             double s = 0.0;
             for (int a = 0; a < 3; a++) s += w[a] * k.dH[9 * t + 3 * a + i] + k.H[3 * a + i] * IdRtO[a];
@@ -491,21 +485,10 @@ static void inertia_point(const double *z, double mq, const double *I0, const do
     }
     if (!e) return;
     double X[3] = {x0[0] + u[0], x0[1] + u[1], x0[2] + u[2]}, OX[3], y[3], v[3];
-    for (int i = 0; i < 3; i++) {
-        double s = 0.0;
-        for (int j = 0; j < 3; j++) s += Ot[3 * i + j] * X[j];
-        OX[i] = s;
-    }
-    for (int a = 0; a < 3; a++) {
-        double s = 0.0;
-        for (int j = 0; j < 3; j++) s += k.R[3 * j + a] * OX[j];
-        y[a] = s;
-    }
-    for (int a = 0; a < 3; a++) {
-        double s = 0.0;
-        for (int b = 0; b < 3; b++) s += et[3 * a + b] * y[b];
-        v[a] = mq * s;
-    }
+    mv3(Ot, 0, X, OX);
+    mv3(k.R, 1, OX, y);
+    mv3(et, 0, y, v);
+    for (int a = 0; a < 3; a++) v[a] *= mq;
     for (int t = 0; t < 3; t++)
         for (int i = 0; i < 3; i++) {
             double s = 0.0;
