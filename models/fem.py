@@ -198,13 +198,14 @@ class FiniteElementModel:
         compat.scatter_forward(self.u)
         self._prestressed = False
 
-    # -- the linear prestress (solvers.equilibrium.solve_linear) -------------------------
-    def linear_system(self):
-        """(K(0), R(0)) at the current speed: new PETSc objects, owned by the caller."""
-        A = self._new_matrix("linear_tangent")
+    # -- the linear prestress (solvers.equilibrium.LinearEquilibrium) -------------------------
+    def linear_system(self, A=None, b=None):
+        """(K(0), R(0)) at the current speed, assembled into A and b (new PETSc objects, owned by the
+        caller, when not given)."""
+        A = self._new_matrix("linear_tangent") if A is None else A
         self._count("linear_tangent")
         compat.assemble_matrix(A, self.form("linear_tangent"), self.bcs, 1.0)
-        b = compat.create_vector(self.form("load"))
+        b = compat.create_vector(self.form("load")) if b is None else b
         self._count("load")
         compat.assemble_residual(b, self.form("load"), self.bcs)
         return A, b
@@ -219,8 +220,10 @@ class FiniteElementModel:
     def save_state(self):
         return self.x.copy()
 
-    def scale_state(self, factor):
+    def scale_state(self, factor, other=None, other_factor=0.0):
         self.x.scale(factor)
+        if other is not None:
+            self.x.axpy(other_factor, other)
         compat.scatter_forward(self.u)
 
     def restore_state(self, state):

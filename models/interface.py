@@ -41,7 +41,8 @@ class Model(Protocol):
     def reset(self) -> None: ...                       # the undeformed blade
     def save_state(self) -> Any: ...
     def restore_state(self, state: Any) -> None: ...   # None: the undeformed blade
-    def scale_state(self, factor: float) -> None: ...  # displacement × factor (the predictor)
+    def scale_state(self, factor: float, other: Any = None, other_factor: float = 0.0) -> None: ...
+    #                   displacement × factor (+ other_factor × a saved state other): the predictor
 
     # the equilibrium problem R(x; Ω) = 0 -------------------------------------------------
     def set_speed(self, omega: float) -> None: ...
@@ -52,7 +53,7 @@ class Model(Protocol):
     def load_norm(self) -> float: ...                  # ‖R(0; Ω)‖, the scale of every tolerance
 
     # the linear prestress (Effects.equilibrium = "linear_prestress") ------------------------
-    def linear_system(self) -> Tuple[Any, Any]: ...     # new (K(0), R(0)) at the current speed, SNES variables
+    def linear_system(self, A=None, b=None) -> Tuple[Any, Any]: ...   # (K(0), R(0)) at the current speed into A, b (new if None)
     def set_prestress(self, x_L: Any) -> None: ...      # the linear state whose stresses prestress K; reset() clears it
 
     def max_strain(self) -> float: ...                 # the state's largest |principal Green–Lagrange

@@ -19,7 +19,7 @@ from petsc4py import PETSc
 from rotblade import interrupt, registry
 from rotblade.models.labels import Family, align_degenerate, dominant
 from rotblade.solvers.eigen import EigenSolveError, IllConditioned, solve_modes
-from rotblade.solvers.equilibrium import EquilibriumError, EquilibriumSolver, solve_linear
+from rotblade.solvers.equilibrium import EquilibriumError, EquilibriumSolver, LinearEquilibrium
 from rotblade.solvers.sweep import track
 
 
@@ -47,18 +47,25 @@ class ModelRun:
     branches: list = field(default_factory=list)    # Campbell branches (solvers.sweep.Branch)
 
 
-def predict(model, omega, previous_omega):
+def predict(model, omega, previous_omega, earlier=None):
     """The one predictor of the equilibrium at `omega` from the one at `previous_omega` (the model's
-    current state): the centrifugal load, and to first order the displacement, grow as Ω², so the
-    displacement is scaled by (Ω/Ω_prev)² — unless that raises the residual at `omega` above the
-    unscaled state's (a coned blade bends back towards the plane of rotation and its displacement
-    saturates); then Newton starts from the previous equilibrium, whose first step is the tangent
-    (Euler) predictor."""
+    current state).  The centrifugal load grows as Ω², and the displacement with it: to first order the
+    state is scaled by (Ω/Ω_prev)²; given `earlier` = (Ω_e, its saved equilibrium), the state is
+    extrapolated to second order in s = Ω² instead — the parabola through the undeformed blade at s = 0,
+    the earlier equilibrium and the previous one (a sweep's third speed on).  Either is kept only if it
+    lowers the residual at `omega` below the unmoved state's (a coned blade bends back towards the plane
+    of rotation and its displacement saturates); else Newton starts from the previous equilibrium,
+    whose first step is the tangent (Euler) predictor."""
     if not previous_omega or omega == previous_omega:
         return
     kept = model.save_state()
     before = _residual_norm(model, omega)
-    model.scale_state((omega / previous_omega) ** 2)
+    s, s_p = omega ** 2, previous_omega ** 2
+    if earlier is not None and earlier[0] ** 2 not in (0.0, s_p):
+        s_e = earlier[0] ** 2                      # Lagrange weights on the nodes 0, s_e, s_p
+        model.scale_state(s * (s - s_e) / (s_p * (s_p - s_e)), earlier[1], s * (s - s_p) / (s_e * (s_e - s_p)))
+    else:
+        model.scale_state(s / s_p)
     if _residual_norm(model, omega) > before:
         model.restore_state(kept)
     kept.destroy()
@@ -80,6 +87,8 @@ class SpeedSolver:
     def __init__(self, model, nmodes):
         self.model, self.nmodes = model, nmodes
         self._snes = None
+        self._linear = None             # the linear prestress's kept KSP (solvers.equilibrium.LinearEquilibrium)
+        self._path = []                 # (Ω, saved state) of the last two nonlinear equilibria, for `predict`
 
     def equilibrium(self, omega, previous_omega=None):
         """The prestressed state at `omega` as the scene's `[effects] equilibrium` asks: "none" (the
@@ -94,8 +103,21 @@ class SpeedSolver:
             model.set_speed(omega)
             return None
         if effects.equilibrium == "linear_prestress":
-            return solve_linear(model, omega)
-        return self._snes.solve(omega, previous_omega, predictor=predict)
+            self._linear = self._linear or LinearEquilibrium(model)
+            return self._linear.solve(omega)
+        path = self._path if previous_omega and self._path and self._path[-1][0] == previous_omega else []
+        earlier = path[0] if len(path) == 2 else None
+
+        def predictor(problem, target, from_omega):
+            # the earlier equilibrium only from the previous one (a continuation step starts elsewhere)
+            predict(problem, target, from_omega, earlier if from_omega == previous_omega else None)
+        result = self._snes.solve(omega, previous_omega, predictor=predictor)
+        kept = path[-1:]
+        for _, state in self._path:
+            if not kept or state is not kept[0][1]:
+                state.destroy()
+        self._path = kept + [(omega, model.save_state())]
+        return result
 
     def solve(self, omega, previous_omega=None):
         """SpeedResult at `omega` (raises EquilibriumError, EigenSolveError, PETSc.Error on failure)."""
@@ -127,6 +149,12 @@ class SpeedSolver:
         if self._snes is not None:
             self._snes.destroy()
             self._snes = None
+        if self._linear is not None:
+            self._linear.destroy()
+            self._linear = None
+        for _, state in self._path:
+            state.destroy()
+        self._path = []
 
 
 def label_modes(model, modes):

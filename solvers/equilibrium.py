@@ -238,39 +238,59 @@ def _true(text):
     return text is not None and str(text).strip().lower() in ("", "1", "true", "yes", "on")
 
 
-def solve_linear(problem, omega):
-    """The linear static state of the classical linear prestress: one solve K(0) x_L = −R(0; Ω).
+class LinearEquilibrium:
+    """The linear static state of the classical linear prestress: one solve K(0) x_L = −R(0; Ω) per speed.
 
     K(0) and R(0) are the tangent and the residual of the undeformed blade at speed Ω (linear
     elasticity plus spin softening if asked for, and the centrifugal load), from
     `problem.linear_system()`.  x_L is handed to `problem.set_prestress`: its linear stresses enter
     the eigen-tangent as the initial-stress stiffness; the problem's own state stays the undeformed
     blade (docs/effects.md).  The residual reported is that of the linear system.
-    """
-    t0 = time.perf_counter()
-    problem.reset()
-    problem.set_speed(omega)
-    A, b = problem.linear_system()
-    scale = b.norm()
-    ksp = PETSc.KSP().create(problem.comm)
-    ksp.setOptionsPrefix(PREFIX)
-    ksp.setOperators(A)
-    defaults = {**SNES_DEFAULTS, **problem.equilibrium_options}
-    with petsc_options(PREFIX, {k: v for k, v in defaults.items() if not k.startswith("snes")}):
-        ksp.setFromOptions()
-    xL = b.duplicate()
-    ksp.solve(b, xL)
-    reason = ksp.getConvergedReason()
-    xL.scale(-1.0)
-    r = b.duplicate()
-    A.mult(xL, r)
-    r.axpy(1.0, b)
-    fnorm = r.norm()
-    ksp.destroy(), A.destroy(), b.destroy(), r.destroy()
-    if reason < 0:
-        xL.destroy()
-        raise EquilibriumError(f"PETSc KSP (prefix '{PREFIX}') failed on the linear equilibrium at "
-                               f"Ω = {omega:.6g} rad/s: converged reason {reason}")
-    problem.set_prestress(xL)
-    xL.destroy()
-    return EquilibriumResult(True, "LINEAR", 1, fnorm, scale, time.perf_counter() - t0, method="linear")
+
+    One per problem, kept across its speeds (rotblade.study.SpeedSolver), as the SNES is: its KSP
+    (prefix ``equilibrium_``, the SNES's defaults less the snes_ ones) reads its options once, and
+    K(0), R(0) are reassembled into the same matrix and vector, so a new speed refactors K(0)
+    numerically on the pattern already analysed (PETSc sees the matrix change)."""
+
+    def __init__(self, problem):
+        self.problem = problem
+        self.ksp = None
+
+    def _setup(self):
+        problem = self.problem
+        self.A, self.b = problem.linear_system()
+        self.ksp = PETSc.KSP().create(problem.comm)
+        self.ksp.setOptionsPrefix(PREFIX)
+        self.ksp.setOperators(self.A)
+        defaults = {**SNES_DEFAULTS, **problem.equilibrium_options}
+        with petsc_options(PREFIX, {k: v for k, v in defaults.items() if not k.startswith("snes")}):
+            self.ksp.setFromOptions()
+        self.xL, self.r = self.b.duplicate(), self.b.duplicate()
+
+    def solve(self, omega):
+        t0 = time.perf_counter()
+        problem = self.problem
+        problem.reset()
+        problem.set_speed(omega)
+        if self.ksp is None:
+            self._setup()
+        else:
+            problem.linear_system(self.A, self.b)
+        scale = self.b.norm()
+        self.ksp.solve(self.b, self.xL)
+        reason = self.ksp.getConvergedReason()
+        self.xL.scale(-1.0)
+        self.A.mult(self.xL, self.r)
+        self.r.axpy(1.0, self.b)
+        fnorm = self.r.norm()
+        if reason < 0:
+            raise EquilibriumError(f"PETSc KSP (prefix '{PREFIX}') failed on the linear equilibrium at "
+                                   f"Ω = {omega:.6g} rad/s: converged reason {reason}")
+        problem.set_prestress(self.xL)
+        return EquilibriumResult(True, "LINEAR", 1, fnorm, scale, time.perf_counter() - t0, method="linear")
+
+    def destroy(self):
+        if self.ksp is not None:
+            for obj in (self.ksp, self.A, self.b, self.xL, self.r):
+                obj.destroy()
+            self.ksp = None

@@ -224,6 +224,33 @@ def test_a_linear_prestress_scene_builds_no_snes_and_no_nonlinear_form():
         solver.close()
 
 
+@pytest.mark.parametrize("kind", ["gebt", "solid3d"])
+def test_the_kept_linear_solver_refactors_each_speed_as_a_new_one_would(kind):
+    """SpeedSolver keeps one LinearEquilibrium (one KSP, its options read once) across a model's speeds;
+    K(0) depends on Ω through the spin softening, so a KSP that kept the first speed's factors would give
+    a different x_L at the second.  Kept and new must give the same x_L, to the last bit (the same LU)."""
+    from mpi4py import MPI
+    from rotblade import registry
+    from rotblade.scene import parse
+    from rotblade.solvers.equilibrium import LinearEquilibrium
+    scene = parse(paper_scene(effects={"equilibrium": "linear_prestress"},
+                              model=[{"type": kind, "resolution": [4, 2, 1] if kind == "solid3d" else 4}]))
+    model = registry.build(scene.models[0], scene, MPI.COMM_WORLD)
+
+    def linear_state(solver, omega):
+        solver.solve(omega)
+        return solver.xL.getArray().copy()
+    kept = LinearEquilibrium(model)
+    first = linear_state(kept, OMEGA0)
+    second = linear_state(kept, 3 * OMEGA0)
+    fresh = LinearEquilibrium(model)
+    reference = linear_state(fresh, 3 * OMEGA0)
+    kept.destroy(), fresh.destroy()
+    # the load grows as Ω², the state faster (spin softening lowers K(0)): a stale LU would give 9 × first
+    assert np.abs(second - 9 * first).max() > 1e-6 * np.abs(second).max()
+    np.testing.assert_array_equal(second, reference)
+
+
 @pytest.mark.mpi
 def test_linear_prestress_under_two_mpi_ranks_equals_serial(tmp_path):
     """The linear state lives in a ghosted dolfinx vector beside the (undeformed) state: the solid and
@@ -244,11 +271,11 @@ def test_the_solids_initial_stress_stiffness_is_the_linear_stress_on_grad_du_t_g
     from rotblade.forms import lame_parameters
     from rotblade.models.solid3d import Solid3D
     from rotblade.scene import parse
-    from rotblade.solvers.equilibrium import solve_linear
+    from rotblade.solvers.equilibrium import LinearEquilibrium
     sc = parse(paper_scene(effects={"equilibrium": "linear_prestress"}))
     model = Solid3D(sc.blade, sc.material, sc.rotation, sc.effects, degree=2, resolution=(10, 2, 1),
                     comm=MPI.COMM_WORLD)
-    solve_linear(model, OMEGA0)
+    LinearEquilibrium(model).solve(OMEGA0)
     du, w = ufl.TestFunction(model.V), ufl.TrialFunction(model.V)
     lmbda, mu = lame_parameters(model.E, model.nu)
     eps = ufl.sym(ufl.grad(model.u_L))

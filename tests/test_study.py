@@ -33,8 +33,8 @@ def test_every_model_type_uses_the_one_predictor_and_the_one_snes(monkeypatch):
     speed with the first as the previous one: no model has a Newton or predictor of its own."""
     predicted, solved = [], []
     predict, solve = study.predict, equilibrium.EquilibriumSolver.solve
-    monkeypatch.setattr(study, "predict", lambda model, omega, previous:
-                        predicted.append((model.type, omega, previous)) or predict(model, omega, previous))
+    monkeypatch.setattr(study, "predict", lambda model, omega, previous, earlier=None:
+                        predicted.append((model.type, omega, previous)) or predict(model, omega, previous, earlier))
     monkeypatch.setattr(equilibrium.EquilibriumSolver, "solve", lambda self, omega, previous=None, **kw:
                         solved.append((self.problem.type, omega)) or solve(self, omega, previous, **kw))
     st = run_study(paper_scene(model=EVERY_TYPE, rotation={"speed_fractions": [0.0, 0.5, 1.0]},
@@ -73,6 +73,31 @@ def test_predictor_scales_by_the_load_ratio_unless_that_raises_the_residual(cone
     study.predict(model, OMEGA0, 0.5 * OMEGA0)
     expected = model.q_ref + (4.0 if scaled else 1.0) * (before - model.q_ref)
     assert np.allclose(model.q, expected, rtol=1e-14, atol=0)
+
+
+@pytest.mark.parametrize("spec", [EVERY_TYPE[2], EVERY_TYPE[0]], ids=["gebt", "solid3d"])
+@pytest.mark.parametrize("fractions", [(0.5, 0.75, 1.0), (0.8, 0.9, 1.0), (2.0, 2.5, 3.0)])
+def test_the_second_order_predictor_from_two_equilibria_is_far_closer_than_the_scaling(spec, fractions):
+    """With an earlier equilibrium the predictor takes the parabola in s = Ω² through the undeformed blade
+    (s = 0), the earlier and the previous equilibrium: its error is of third order in the step, the
+    scaling's of second.  Against the converged equilibrium at the third speed (a flat blade) the parabola
+    was measured 183-2470 × closer (GEBT 2 × p3; the solid Q1 8×1×1 alike): at least 100 × here."""
+    import numpy as np
+    from mpi4py import MPI
+    scene = parse(paper_scene(model=[spec]))
+    model = registry.build(scene.models[0], scene, MPI.COMM_WORLD)
+    (earlier, previous, omega), states = (f * OMEGA0 for f in fractions), []
+    for w in (earlier, previous, omega):
+        study.equilibrate(model, w)
+        states.append(model.save_state())
+    converged = states[2].getArray().copy()
+
+    def error(*earlier_state):
+        model.restore_state(states[1])
+        study.predict(model, omega, previous, *earlier_state)
+        return np.linalg.norm(model.x.getArray() - converged) / np.linalg.norm(converged)
+    first, second = error(), error((earlier, states[0]))
+    assert 0 < 100 * second < first, (first, second)
 
 
 @pytest.mark.parametrize("spec", EVERY_TYPE, ids=[m["type"] for m in EVERY_TYPE])

@@ -178,8 +178,10 @@ class BeamModel(abc.ABC):
         else:
             state.copy(self.x)
 
-    def scale_state(self, factor):
+    def scale_state(self, factor, other=None, other_factor=0.0):
         self.x.scale(factor)
+        if other is not None:
+            self.x.axpy(other_factor, other)
 
     # -- the equilibrium problem (solvers.equilibrium) -----------------------------------
     def set_speed(self, omega):
@@ -216,12 +218,14 @@ class BeamModel(abc.ABC):
         # ‖D R(q_ref)‖ through the residual cache: from rest it is the SNES's first F, computed once
         return float(np.linalg.norm(self._scaled_residual(np.zeros(self.ndofs))))
 
-    # -- the linear prestress (solvers.equilibrium.solve_linear) ---------------------------
-    def linear_system(self):
-        """(K(0), R(0)) at the current speed in the scaled variables: J and F at the reference."""
+    # -- the linear prestress (solvers.equilibrium.LinearEquilibrium) ---------------------------
+    def linear_system(self, A=None, b=None):
+        """(K(0), R(0)) at the current speed in the scaled variables, J and F at the reference, into
+        A and b (new ones, owned by the caller, when not given)."""
         zero = self.create_vector()
         zero.set(0.0)
-        A, b = self.create_matrix(), self.create_vector()
+        A = self.create_matrix() if A is None else A
+        b = self.create_vector() if b is None else b
         self.J(zero, A)
         self.F(zero, b)
         zero.destroy()
