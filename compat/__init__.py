@@ -115,7 +115,7 @@ def vector_space(mesh, degree, family="Lagrange", dim=None):
 JIT_TIMEOUT = 900
 #: the C compiler's flags for the generated kernels.  dolfinx's default is -O2; -O3 (portable, and no
 #: reassociation of floating-point sums, so the same numbers) assembles the solid's tangent in 0.74 × the
-#: time (Q2 80×4×1: 100 → 74 ms, of which ≈ 46 ms is the insertion into the matrix, not the kernel)
+#: time (Q2 80×4×1: 100 → 74 ms, of which 41–43 ms is the kernel, the rest the insertion: CellAssembler)
 JIT_COMPILE_ARGS = ("-O3", "-g0")
 #: a partial compile (the generated .c without its .c.cached mark) older than this was left by a killed
 #: run: no compile takes half an hour, and waiting on it would only time out
@@ -191,6 +191,169 @@ def assemble_matrix(A, a, bcs, diagonal):
     dolfinx.fem.petsc.assemble_matrix(A, a, bcs=bcs, diagonal=diagonal)
     A.assemble()
     return A
+
+
+def matrix_assembler(A, a, bcs, diagonal):
+    """A callable that assembles bilinear form `a` into PETSc matrix A (bc rows and columns zero, `diagonal` on
+    the bc rows' diagonal) each time it is called, for a form assembled again and again into the same matrix
+    (a stiffness that follows the state): a CellAssembler where it takes the form, else dolfinx's assembler."""
+    if CellAssembler.takes(A, a):
+        return CellAssembler(A, a, bcs, diagonal)
+    return _DolfinxAssembler(A, a, bcs, diagonal)
+
+
+class _DolfinxAssembler:
+    def __init__(self, A, a, bcs, diagonal):
+        self.A, self._args = A, (a, bcs, diagonal)
+
+    def serves(self, A):
+        return self.A.handle == A.handle != 0
+
+    def __call__(self):
+        return assemble_matrix(self.A, *self._args)
+
+
+def _coo_functions():
+    """(preallocate(A, i, j), set_values(A, v)) of PETSc's COO matrix interface: petsc4py's own methods
+    (petsc4py ≥ 3.19, Debian 13) or, on Debian 12's petsc4py 3.18, which lacks them, the same PETSc 3.18
+    functions MatSetPreallocationCOO / MatSetValuesCOO through ctypes; None where neither is found."""
+    if hasattr(PETSc.Mat, "setPreallocationCOO"):
+        return (lambda A, i, j: A.setPreallocationCOO(i, j),
+                lambda A, v: A.setValuesCOO(v, addv=PETSc.InsertMode.INSERT_VALUES))
+    import ctypes
+    try:
+        lib = ctypes.CDLL(PETSc.__file__)            # its dependencies hold libpetsc's symbols
+        prealloc, set_values = lib.MatSetPreallocationCOO, lib.MatSetValuesCOO
+    except (OSError, AttributeError):
+        return None
+    prealloc.argtypes = [ctypes.c_void_p, ctypes.c_ssize_t, ctypes.c_void_p, ctypes.c_void_p]   # PetscCount
+    set_values.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int]
+    prealloc.restype = set_values.restype = ctypes.c_int
+
+    def checked(name, code):
+        if code != 0:
+            raise RuntimeError(f"PETSc {name} failed with error code {code}")
+    insert = int(PETSc.InsertMode.INSERT_VALUES)
+    return (lambda A, i, j: checked("MatSetPreallocationCOO", prealloc(A.handle, i.size, i.ctypes.data, j.ctypes.data)),
+            lambda A, v: checked("MatSetValuesCOO", set_values(A.handle, v.ctypes.data, insert)))
+
+
+_COO = _coo_functions()
+
+
+#: the most element values (cells × (dofs per cell)²) a CellAssembler keeps: PETSc's COO set-up holds about
+#: 4 × 8 bytes per value for a moment, and the values and the map 2 × 8 bytes as long as the matrix lives
+#: (the demo's solid, Q2 80×4×1: 2.1 M values; the million-DOF solid: 212 M, which stays with dolfinx's
+#: insertion and inside its 16 GB)
+COO_MAX_ENTRIES = 20_000_000
+
+
+class CellAssembler:
+    """Assembly of a bilinear form of cell integrals into one AIJ matrix, again and again, with PETSc's COO
+    insertion instead of dolfinx's MatSetValuesLocal.
+
+    The numbers are dolfinx's: the same generated kernel is called on the same cells with the same packed
+    coefficients, constants and coordinates.  Only the insertion differs.  When the assembler is made, the
+    matrix's pattern is set once from every element's (row, column) pairs: bc rows and columns are dropped
+    (index −1) and the owned bc dofs get their diagonal.  Each call runs the kernels into one array of values,
+    and PETSc sums the values into place through the stored map.  dolfinx's insertion searches every
+    column of every element row in the matrix: for the solid's Q2 tangent on 80×4×1 cells that is 34 of
+    its 75 ms; here the kernels take 41–43 ms and the whole assembly 48–51 ms (docs/solvers.md).  The matrix then
+    holds no entries in the bc rows and columns except the diagonal (dolfinx keeps explicit zeros there).
+
+    The cost is memory: the element values (cells × (dofs per cell)²) and PETSc's map, about 2 × 8 bytes
+    per value, are kept while the matrix lives."""
+
+    @staticmethod
+    def takes(A, a):
+        """Whether this assembler can take form `a` into A: one cell integral over all cells and nothing
+        else, at most COO_MAX_ENTRIES element values, an AIJ matrix, PETSc's COO functions found, the same
+        space for rows and columns, an element that needs no dof transformations (Lagrange), real scalars."""
+        cpp = getattr(a, "_cpp_object", a)
+        V = a.function_spaces[0]
+        cell = dolfinx.fem.IntegralType.cell
+        if set(cpp.integral_types) != {cell} or list(cpp.integral_ids(cell)) != [-1]:
+            return False
+        dofs = V.dofmap.index_map_bs * V.dofmap.dof_layout.num_dofs
+        mesh = V.mesh                   # the global count: every rank decides alike (the COO set-up is collective)
+        if mesh.topology.index_map(mesh.topology.dim).size_global * dofs ** 2 > COO_MAX_ENTRIES:
+            return False
+        return (_COO is not None and A.getType() in ("seqaij", "mpiaij") and PETSc.ScalarType == np.float64
+                and len(a.function_spaces) == 2 and a.function_spaces[1] is V
+                and not V.element.needs_dof_transformations)
+
+    def __init__(self, A, a, bcs, diagonal):
+        import cffi
+        self.A, self.a = A, a
+        self._cpp = getattr(a, "_cpp_object", a)
+        cell = dolfinx.fem.IntegralType.cell
+        self._ffi = cffi.FFI()
+        uf = a.ufcx_form
+        if hasattr(uf, "form_integrals"):          # 0.9: one flat list, cell integrals (ufcx type 0) first
+            integral = uf.form_integrals[uf.form_integral_offsets[0]]
+        else:                                      # 0.5: a list per ufcx integral type, cell = 0
+            integral = uf.integrals(0)[0]
+        self._kernel = integral.tabulate_tensor_float64
+        V = a.function_spaces[0]
+        mesh = V.mesh
+        self._cells = np.asarray(self._cpp.domains(cell, -1), dtype=np.int32)
+        geometry = _adjacency_rows(mesh.geometry.dofmap)
+        self._coords = np.ascontiguousarray(mesh.geometry.x[geometry[self._cells]])     # (cells, nodes, 3)
+        bs, imap = V.dofmap.index_map_bs, V.dofmap.index_map
+        dofmap = V.dofmap
+        blocks = _adjacency_rows(dofmap.list if hasattr(dofmap, "list") else dofmap.map)[self._cells]
+        local = (blocks[:, :, None] * bs + np.arange(bs)).reshape(len(self._cells), -1)  # unrolled, cell order
+        n_local = bs * (imap.size_local + imap.num_ghosts)
+        to_global = (imap.local_to_global(np.arange(imap.size_local + imap.num_ghosts, dtype=np.int32))[:, None] * bs
+                     + np.arange(bs)).ravel()
+        constrained = np.zeros(n_local, dtype=bool)
+        owned_bc = []
+        for bc in bcs:
+            dofs, n_owned = bc.dof_indices()
+            constrained[dofs] = True
+            owned_bc.append(dofs[:n_owned])
+        owned_bc = np.unique(np.concatenate(owned_bc)) if owned_bc else np.zeros(0, dtype=np.int32)
+        index = np.where(constrained[local], -1, to_global[local]).astype(PETSc.IntType)
+        n = index.shape[1]
+        self._element_size = n * n
+        rows = np.concatenate([np.repeat(index, n, axis=1).ravel(), to_global[owned_bc].astype(PETSc.IntType)])
+        cols = np.concatenate([np.tile(index, (1, n)).ravel(), to_global[owned_bc].astype(PETSc.IntType)])
+        self.values = np.zeros(rows.size)
+        self.values[len(self._cells) * self._element_size:] = diagonal
+        _COO[0](A, rows, cols)
+
+    def serves(self, A):
+        """Whether this assembler's matrix is A (and not destroyed)."""
+        return self.A.handle == A.handle != 0
+
+    def __call__(self):
+        cell = (dolfinx.fem.IntegralType.cell, -1)
+        coefficients = np.ascontiguousarray(dolfinx.cpp.fem.pack_coefficients(self._cpp)[cell], dtype=np.float64)
+        constants = np.ascontiguousarray(dolfinx.cpp.fem.pack_constants(self._cpp), dtype=np.float64)
+        n_cells, size = len(self._cells), self._element_size
+        element = self.values[:n_cells * size]
+        element[:] = 0.0                           # the kernels add into their tensor
+        ffi, kernel = self._ffi, self._kernel
+        A_p = ffi.cast("double *", element.ctypes.data)
+        w_p = ffi.cast("double *", coefficients.ctypes.data)
+        c_p = ffi.cast("double *", constants.ctypes.data)
+        x_p = ffi.cast("double *", self._coords.ctypes.data)
+        nw, nx = coefficients.shape[1] if coefficients.ndim == 2 else 0, self._coords[0].size
+        for k in range(n_cells):
+            kernel(A_p + k * size, w_p + k * nw, c_p, x_p + k * nx, ffi.NULL, ffi.NULL)
+        _COO[1](self.A, self.values)
+        self.A.assemble()
+        return self.A
+
+
+def _adjacency_rows(adjacency):
+    """A dofmap (0.9: a 2D array, from the C++ dofmap's method map; 0.5: an AdjacencyList of equal-length
+    links, from its method list) as a 2D array."""
+    if callable(adjacency):
+        adjacency = adjacency()
+    if isinstance(adjacency, np.ndarray):
+        return adjacency
+    return adjacency.array.reshape(adjacency.num_nodes, -1)
 
 
 def assemble_residual(b, L, bcs):

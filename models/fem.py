@@ -104,7 +104,7 @@ class FiniteElementModel:
 
     def _init_state(self):
         self.compiled, self.assembled = [], {}
-        self._forms, self._mats = {}, {}
+        self._forms, self._mats, self._assemblers = {}, {}, {}
         self._gyroscopic_speed = None               # the ω of the kept G (operators)
         self.x = compat.petsc_vec(self.u)           # SNES works on the displacement in place
         self._prestressed = False                   # u_L set by set_prestress (linear prestress)
@@ -140,11 +140,19 @@ class FiniteElementModel:
         return A
 
     def _matrix(self, name, diagonal):
-        a = self.form(name)
         if name not in self._mats:
             self._mats[name] = self._new_matrix(name)
+        return self._assemble(name, self._mats[name], diagonal)
+
+    def _assemble(self, name, A, diagonal):
+        """Form `name` into A (bc rows set to `diagonal`), through one compat.matrix_assembler per form kept
+        while A is its matrix: the forms assembled at every speed or Newton iteration (the stiffness) are
+        inserted through PETSc's COO map there (compat.CellAssembler)."""
         self._count(name)
-        return compat.assemble_matrix(self._mats[name], a, self.bcs, diagonal)
+        assembler = self._assemblers.get(name)
+        if assembler is None or not assembler.serves(A):
+            assembler = self._assemblers[name] = compat.matrix_assembler(A, self.form(name), self.bcs, diagonal)
+        return assembler()
 
     @property
     def ndofs(self):
@@ -177,8 +185,7 @@ class FiniteElementModel:
 
     def J(self, x, A):
         self._set_state(x)
-        self._count("tangent")
-        compat.assemble_matrix(A, self.form("tangent"), self.bcs, 1.0)
+        self._assemble("tangent", A, 1.0)
 
     def load_norm(self):
         """‖R(0; Ω)‖: the centrifugal load of the undeformed blade, the scale of every tolerance."""
@@ -203,8 +210,7 @@ class FiniteElementModel:
         """(K(0), R(0)) at the current speed, assembled into A and b (new PETSc objects, owned by the
         caller, when not given)."""
         A = self._new_matrix("linear_tangent") if A is None else A
-        self._count("linear_tangent")
-        compat.assemble_matrix(A, self.form("linear_tangent"), self.bcs, 1.0)
+        self._assemble("linear_tangent", A, 1.0)
         b = compat.create_vector(self.form("load")) if b is None else b
         self._count("load")
         compat.assemble_residual(b, self.form("load"), self.bcs)
@@ -295,7 +301,8 @@ class FiniteElementModel:
             old.destroy()
         self._mats[name] = self._new_matrix(name)
         self._mats[name].setOption(PETSc.Mat.Option.IGNORE_ZERO_ENTRIES, True)
-        return self._matrix(name, 0.0)
+        self._count(name)
+        return compat.assemble_matrix(self._mats[name], self.form(name), self.bcs, 0.0)   # dolfinx's: skips the zeros
 
     def _state_free(self, name):
         """Whether form `name` does not depend on the state u (UFL: u is none of its coefficients)."""

@@ -246,16 +246,22 @@ def _built(mtype, opts):
 @pytest.mark.parametrize("mtype,opts", SIZED_MODELS, ids=[f"{t}-{i}" for i, (t, _) in enumerate(SIZED_MODELS)])
 def test_dof_formula_is_the_models_ndofs(mtype, opts):
     """sizing.dofs is model.ndofs; for the FE models `held` is the number of Dirichlet rows (zero
-    diagonal in M) and the sparsity formula is K's number of nonzeros."""
+    diagonal in M) and the sparsity formula is the number of nonzeros of K in dolfinx's pattern (the
+    pattern of every stiffness above compat.COO_MAX_ENTRIES element values, the sizes sizing is for;
+    below it compat.CellAssembler's K holds fewer: its bc rows and columns only their diagonal)."""
     import numpy as np
     from rotblade import sizing
     model = _built(mtype, opts)
     n, held = sizing.dofs(mtype, opts)
     assert n == model.ndofs
     if mtype in sizing.FE_MODELS:
+        from rotblade import compat
         K, _, M = model.operators(0.0)
         assert held == int(np.sum(M.getDiagonal().getArray() == 0.0))
-        assert sizing.sparsity(mtype, opts) == K.getInfo()["nz_used"]
+        a = model.form("tangent")
+        dolfinx_pattern = compat.assemble_matrix(compat.create_matrix(a), a, model.bcs, 1.0)
+        assert sizing.sparsity(mtype, opts) == dolfinx_pattern.getInfo()["nz_used"]
+        assert K.getInfo()["nz_used"] <= dolfinx_pattern.getInfo()["nz_used"]
     else:
         assert held == 0
 
