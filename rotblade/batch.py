@@ -212,7 +212,7 @@ class _Manifest:
 
 def batch(paths, out, petsc_args, quiet=False, force=False):
     from rotblade import scene as scenes
-    from rotblade.runner import execute
+    from rotblade.runner import amg_shift_conflicts, execute
     from rotblade.report import read_previous
     from rotblade.study import describe_instability
     from rotblade.solvers.options import command_line_options
@@ -241,6 +241,15 @@ def batch(paths, out, petsc_args, quiet=False, force=False):
                     print(f"rotblade batch: {name}: {e}", file=sys.stderr)
                 continue
             entry["hash"] = sc.hash
+            conflicts = amg_shift_conflicts(sc)        # refused before it is computed, as `rotblade run` does
+            if conflicts:
+                entry.update(status="invalid", action="rejected", error="; ".join(conflicts), finished=_now())
+                counts["invalid"] += 1
+                manifest.put(key, entry)
+                if rank0:
+                    for line in conflicts:
+                        print(f"rotblade batch: {name}: {line}", file=sys.stderr)
+                continue
             lock, decision = None, None
             if rank0:
                 try:

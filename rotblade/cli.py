@@ -264,26 +264,15 @@ def _petsc_types_ok(petsc_args):
 
 
 def _amg_shift_ok(scene, petsc_args):
-    """False (after one line per model) if a model of the scene solves by AMG (linear_solver = "amg") with
-    Coriolis at some speed while the options put the PEP's target off 0: the AMG path's CG needs the
-    symmetric P(0) = K, and P(σ) = K + σG + σ²M is not (solvers/eigen.py SYMMETRIC_ONLY).  Refused here,
-    before anything is computed, instead of failing at every speed."""
-    amg = [m for m in scene.models if m.options.get("linear_solver") == "amg"]
-    if not amg or not any(scene.effects.needs_gyroscopic(w) for w in scene.rotation.speeds):
-        return True
-    from petsc4py import PETSc
-    from rotblade.models.fem import FiniteElementModel
-    from rotblade.solvers.eigen import symmetric_krylov_shift_conflict
+    """False (after one line per model) if the scene asks the AMG path for a PEP target off 0
+    (runner.amg_shift_conflicts): refused before anything is computed, instead of failing at every speed."""
+    from rotblade.runner import amg_shift_conflicts
     from rotblade.solvers.options import command_line_options
     with command_line_options(petsc_args):
-        if not symmetric_krylov_shift_conflict(FiniteElementModel.EIGEN_OPTIONS["amg"]):
-            return True
-        target = PETSc.Options().getString("pep_target")
-    for m in amg if _rank0() else ():
-        _error(f"[model] {m.name}: linear_solver = \"amg\" solves the shift-and-invert by CG, which needs the "
-               f"symmetric P(0) = K; with -pep_target {target} it factors P(σ) = K + σG + σ²M, which the Coriolis "
-               f"matrix makes non-symmetric: use linear_solver = \"direct\" or -pep_target 0")
-    return False
+        conflicts = amg_shift_conflicts(scene)
+    for line in conflicts if _rank0() else ():
+        _error(line)
+    return not conflicts
 
 
 def warn_unused(names):

@@ -11,6 +11,25 @@ def error_line(msg):
 
 
 
+def amg_shift_conflicts(scene):
+    """One message per model of the scene that solves by AMG (linear_solver = "amg") with Coriolis at some
+    speed while the PETSc options in force put the PEP's target off 0: the AMG path's CG needs the
+    symmetric P(0) = K, and P(σ) = K + σG + σ²M is not (solvers/eigen.py).  `rotblade run` and each scene
+    of `rotblade batch` refuse these before anything is computed (in the command line's options)."""
+    amg = [m for m in scene.models if m.options.get("linear_solver") == "amg"]
+    if not amg or not any(scene.effects.needs_gyroscopic(w) for w in scene.rotation.speeds):
+        return []
+    from petsc4py import PETSc
+    from rotblade.models.fem import FiniteElementModel
+    from rotblade.solvers.eigen import symmetric_krylov_shift_conflict
+    if not symmetric_krylov_shift_conflict(FiniteElementModel.EIGEN_OPTIONS["amg"]):
+        return []
+    target = PETSc.Options().getString("pep_target")
+    return [f"[model] {m.name}: linear_solver = \"amg\" solves the shift-and-invert by CG, which needs the "
+            f"symmetric P(0) = K; with -pep_target {target} it factors P(σ) = K + σG + σ²M, which the Coriolis "
+            f"matrix makes non-symmetric: use linear_solver = \"direct\" or -pep_target 0" for m in amg]
+
+
 class Progress:
     """One line on a terminal (stderr), overwritten at every speed and cleared at the end; nothing
     at all where stderr is not a terminal (a log file, a pipe) or on ranks other than 0."""

@@ -123,6 +123,11 @@ FAULT_CASES = [
      "the AMG path (CG in the shift-and-invert) with a PEP target σ ≠ 0, where P(σ) is not symmetric: refused "
      "up front, naming the model's key, instead of failing at every speed",
      "[model] solid3d: linear_solver = \"amg\" solves the shift-and-invert by CG"),
+    ("amg-nonzero-shift-batch", {"command": "batch", "scene": {"model": [{**SOLID[0], "linear_solver": "amg"}]},
+                                 "args": ["-pep_target", "10"]}, 2,
+     "the same in rotblade batch: that scene is refused as invalid before it is computed (the manifest says "
+     "why), instead of failing at every speed (exit 1)",
+     "[model] solid3d: linear_solver = \"amg\" solves the shift-and-invert by CG"),
     # -- the Campbell diagram: user text is text, a plot never changes the status of results
     ("title-mathtext", {"scene": {"title": "$\\frac$"}, "files": ["out/campbell.png"]}, 0,
      "a title that is bad mathtext is drawn as it is written", ""),
@@ -213,8 +218,10 @@ def test_fault(tmp_path, case, change, status, description, expect):
         else:
             assert lines and lines[0].startswith(("rotblade", "usage:")), r.stderr
             assert len([l for l in lines if l.startswith("rotblade")]) == 1, r.stderr
+        # no results; a batch's manifest records the scenes it refused, and why
         assert not [f for f in _files(tmp_path) if f.endswith((".csv", ".json", ".png"))
-                    and not f.startswith("out/results.json")], _files(tmp_path)
+                    and not f.startswith("out/results.json")
+                    and not (change.get("command") == "batch" and f == "out/manifest.json")], _files(tmp_path)
     # nothing outside the output folders
     assert {f.split("/")[0] for f in _files(tmp_path)} <= _TMP_ROOT_NAMES, _files(tmp_path)
 
