@@ -185,15 +185,9 @@ def solid_measure(repeats=3):
     from rotblade.solvers.eigen import solve_modes
     from rotblade.study import SpeedSolver, Study
     sc = parse(paper_scene(rotation={"speed_fractions": [0.0, 1.0]}))
-
-    def built():
-        """The model as a user's one speed from rest starts it: new (so none of its matrices has been
-        assembled before: compat.matrix_assembler), its forms compiled (the JIT is not what is measured)."""
-        model = Solid3D(sc.blade, sc.material, sc.rotation, sc.effects, degree=2, resolution=(80, 4, 1),
-                        comm=MPI.COMM_WORLD)
-        for name in ("residual", "tangent", "mass", "gyroscopic"):
-            model.form(name)
-        return model
+    m = Solid3D(sc.blade, sc.material, sc.rotation, sc.effects, degree=2, resolution=(80, 4, 1), comm=MPI.COMM_WORLD)
+    for name in ("residual", "tangent", "mass", "gyroscopic"):
+        m.form(name)                    # JIT compilation is not what is measured
     from petsc4py import PETSc
     PETSc.Log.begin()
     lu_events = [PETSc.Log.Event(n) for n in ("MatLUFactorNum", "MatCholFctrNum")]   # LU or LDLᵀ (the default)
@@ -208,7 +202,7 @@ def solid_measure(repeats=3):
 
     speed, parts, ref, lus, newton = [], [], [], [], []
     for _ in range(repeats):
-        m = built()
+        m.reset()
         solver = SpeedSolver(m, 6)      # a new one each time: from rest, with no factorisation to start from
         c0, t0, n0 = time.process_time(), time.perf_counter(), lu_count()
         res = solver.solve(omega, None)

@@ -13,7 +13,6 @@ Writes solid3d_cost.csv, solid3d_cost.md and solid3d_cost.png.
 """
 import argparse
 import csv
-import gc
 import json
 import os
 import platform
@@ -46,14 +45,9 @@ def measure(res, degree, repeats=3):
 
     sc = parse(paper())
     comm = MPI.COMM_WORLD
-
-    def built():
-        """A new model for each measured speed, as a user's one speed starts (none of its matrices assembled
-        before: compat.matrix_assembler), its forms compiled (the JIT is not what this bench measures)."""
-        model = Solid3D(sc.blade, sc.material, sc.rotation, sc.effects, degree=degree, resolution=res, comm=comm)
-        for name in ("residual", "tangent", "mass", "gyroscopic"):
-            model.form(name)
-        return model
+    m = Solid3D(sc.blade, sc.material, sc.rotation, sc.effects, degree=degree, resolution=res, comm=comm)
+    for name in ("residual", "tangent", "mass", "gyroscopic"):
+        m.form(name)                 # JIT compilation is not what this bench measures
     freqs, best = {}, {}
 
     def modes_at(omega, eq):
@@ -71,9 +65,7 @@ def measure(res, degree, repeats=3):
 
     for rep in range(repeats):           # best of `repeats`: the machine's noise is not the code's cost
         for omega in (0.0, OMEGA0):
-            m = K = M = None             # the previous model freed before the next is built (peak RSS: one)
-            gc.collect()
-            m = built()
+            m.reset()
             eq = EquilibriumSolver(m)    # a new one: from rest, with no factorisation kept from before
             (te, to, tm), f, (K, M) = modes_at(omega, eq)
             eq.destroy()

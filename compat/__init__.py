@@ -193,38 +193,24 @@ def assemble_matrix(A, a, bcs, diagonal):
     return A
 
 
-#: a matrix is assembled by dolfinx this many times before a CellAssembler takes over.  Its set-up, PETSc's
-#: sort of every element entry (MatSetPreallocationCOO), costs 0.12–0.13 s for the solid's tangent on Q2
-#: 80×4×1 and saves 25 ms an assembly after it: it pays from about the fifth assembly.  A sweep assembles
-#: the tangent once or twice a speed; a single speed from rest twice, and then never pays the set-up.
-DOLFINX_ASSEMBLIES_FIRST = 3
-
-
 def matrix_assembler(A, a, bcs, diagonal):
     """A callable that assembles bilinear form `a` into PETSc matrix A (bc rows and columns zero, `diagonal` on
     the bc rows' diagonal) each time it is called, for a form assembled again and again into the same matrix
-    (a stiffness that follows the state): dolfinx's assembler for the first DOLFINX_ASSEMBLIES_FIRST calls,
-    then a CellAssembler where it takes the form (its pattern, without the bc entries, then replaces
-    dolfinx's, and a factorisation of A is analysed once more), else dolfinx's throughout."""
-    return _RepeatedAssembly(A, a, bcs, diagonal)
+    (a stiffness that follows the state): a CellAssembler where it takes the form, else dolfinx's assembler."""
+    if CellAssembler.takes(A, a):
+        return CellAssembler(A, a, bcs, diagonal)
+    return _DolfinxAssembler(A, a, bcs, diagonal)
 
 
-class _RepeatedAssembly:
+class _DolfinxAssembler:
     def __init__(self, A, a, bcs, diagonal):
-        self.A, self._args, self.calls, self._cells = A, (a, bcs, diagonal), 0, None
-        self._coo = CellAssembler.takes(A, a)
+        self.A, self._args = A, (a, bcs, diagonal)
 
     def serves(self, A):
-        """Whether this assembly's matrix is A (and not destroyed)."""
         return self.A.handle == A.handle != 0
 
     def __call__(self):
-        self.calls += 1
-        if not self._coo or self.calls <= DOLFINX_ASSEMBLIES_FIRST:
-            return assemble_matrix(self.A, *self._args)
-        if self._cells is None:
-            self._cells = CellAssembler(self.A, *self._args)
-        return self._cells()
+        return assemble_matrix(self.A, *self._args)
 
 
 def _coo_functions():
@@ -335,6 +321,10 @@ class CellAssembler:
         self.values = np.zeros(rows.size)
         self.values[len(self._cells) * self._element_size:] = diagonal
         _COO[0](A, rows, cols)
+
+    def serves(self, A):
+        """Whether this assembler's matrix is A (and not destroyed)."""
+        return self.A.handle == A.handle != 0
 
     def __call__(self):
         cell = (dolfinx.fem.IntegralType.cell, -1)

@@ -146,8 +146,8 @@ class FiniteElementModel:
 
     def _assemble(self, name, A, diagonal):
         """Form `name` into A (bc rows set to `diagonal`), through one compat.matrix_assembler per form kept
-        while A is its matrix: a form assembled again and again (the stiffness, at every speed of a sweep)
-        is inserted through PETSc's COO map once it has been assembled a few times (compat.CellAssembler)."""
+        while A is its matrix: the forms assembled at every speed or Newton iteration (the stiffness) are
+        inserted through PETSc's COO map there (compat.CellAssembler)."""
         self._count(name)
         assembler = self._assemblers.get(name)
         if assembler is None or not assembler.serves(A):

@@ -48,8 +48,8 @@ def test_the_cell_assembler_gives_dolfinxs_tangent_at_every_state(kind):
     model = _model(kind)
     a = model.form("tangent")
     A, B = compat.create_matrix(a), compat.create_matrix(a)
-    assert compat.CellAssembler.takes(A, a)
-    assembler = compat.CellAssembler(A, a, model.bcs, 1.0)
+    assembler = compat.matrix_assembler(A, a, model.bcs, 1.0)
+    assert isinstance(assembler, compat.CellAssembler)
     model.set_speed(0.0)
     assembler()
     at_rest = A.copy()
@@ -68,7 +68,7 @@ def test_bc_rows_and_columns_hold_only_the_diagonal():
     model = _model("solid3d")
     a = model.form("tangent")
     A = compat.create_matrix(a)
-    compat.CellAssembler(A, a, model.bcs, 1.0)()
+    compat.matrix_assembler(A, a, model.bcs, 1.0)()
     dofs = np.concatenate([bc.dof_indices()[0] for bc in model.bcs])
     start = A.getOwnershipRange()[0]
     for row in dofs[:12]:
@@ -92,24 +92,6 @@ def test_forms_it_does_not_take_go_to_dolfinxs_assembler(monkeypatch):
     assert not compat.CellAssembler.takes(compat.create_matrix(a), a)
 
 
-def test_dolfinx_assembles_a_matrix_first_and_the_cell_assembler_from_then_on():
-    """compat.matrix_assembler: the first DOLFINX_ASSEMBLIES_FIRST assemblies are dolfinx's (its pattern),
-    the later ones the CellAssembler's (no bc entries but the diagonal), the matrix the same throughout
-    (a sweep's tangent: the COO set-up pays only after a few assemblies)."""
-    model = _model("solid3d")
-    _deformed(model, OMEGA0)
-    a = model.form("tangent")
-    A, B = compat.create_matrix(a), compat.create_matrix(a)
-    compat.assemble_matrix(B, a, model.bcs, 1.0)
-    assembly = compat.matrix_assembler(A, a, model.bcs, 1.0)
-    dolfinx_pattern = B.getInfo()["nz_used"]
-    for call in range(1, compat.DOLFINX_ASSEMBLIES_FIRST + 3):
-        assembly()
-        nnz = A.getInfo()["nz_used"]
-        assert nnz == dolfinx_pattern if call <= compat.DOLFINX_ASSEMBLIES_FIRST else nnz < dolfinx_pattern
-        assert _products_differ(A, B) < PRODUCT_TOLERANCE
-
-
 def test_the_frequencies_do_not_depend_on_the_insertion(monkeypatch):
     """The solid at ω0 with Coriolis, the study's whole path (Newton on the lagged LU, the shared
     factorisation, PEP): COO insertion and dolfinx's give the same frequencies to round-off and the
@@ -120,7 +102,6 @@ def test_the_frequencies_do_not_depend_on_the_insertion(monkeypatch):
     def frequencies():
         model = _model("solid3d")
         return np.array([m.frequency_rad_s for m in study.modes_at(model, [0.5 * OMEGA0, OMEGA0], 6)[-1]])
-    monkeypatch.setattr(compat, "DOLFINX_ASSEMBLIES_FIRST", 0)     # the COO path from the first assembly
     coo = frequencies()
     monkeypatch.setattr(compat, "COO_MAX_ENTRIES", 0)
     dolfinx_insertion = frequencies()
