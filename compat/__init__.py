@@ -193,11 +193,12 @@ def assemble_matrix(A, a, bcs, diagonal):
     return A
 
 
-def matrix_assembler(A, a, bcs, diagonal):
+def matrix_assembler(A, a, bcs, diagonal, many=True):
     """A callable that assembles bilinear form `a` into PETSc matrix A (bc rows and columns zero, `diagonal` on
     the bc rows' diagonal) each time it is called, for a form assembled again and again into the same matrix
-    (a stiffness that follows the state): a CellAssembler where it takes the form, else dolfinx's assembler."""
-    if CellAssembler.takes(A, a):
+    (a stiffness that follows the state): a CellAssembler where it takes the form and `many` assemblies are
+    to come (its set-up pays back after about five), else dolfinx's assembler."""
+    if many and CellAssembler.takes(A, a):
         return CellAssembler(A, a, bcs, diagonal)
     return _DolfinxAssembler(A, a, bcs, diagonal)
 

@@ -21,6 +21,14 @@ from rotblade.forms import Lagrangian, eigen_forms, initial_stress_stiffness
 from .strain import largest_principal, reference_cell_points
 
 
+#: a scene of at least this many speeds has its stiffness inserted through PETSc's COO map
+#: (compat.CellAssembler).  The map's set-up, PETSc's sort of every element entry, takes 0.12–0.13 s once
+#: per matrix on the demo's solid (Q2 80×4×1) and saves 25 ms an assembly after it: it pays back from
+#: about the fifth, and a sweep assembles its tangent about once a speed.  A run of one or two speeds
+#: keeps dolfinx's insertion.
+COO_MIN_SPEEDS = 6
+
+
 class FiniteElementModel:
     #: how the linear systems of K are solved (the scene's `linear_solver`, docs/solvers.md): "direct" (MUMPS
     #: LU, one factorisation shared by the eigen solve and the next speed's Newton) or "amg" (Krylov with
@@ -146,12 +154,14 @@ class FiniteElementModel:
 
     def _assemble(self, name, A, diagonal):
         """Form `name` into A (bc rows set to `diagonal`), through one compat.matrix_assembler per form kept
-        while A is its matrix: the forms assembled at every speed or Newton iteration (the stiffness) are
-        inserted through PETSc's COO map there (compat.CellAssembler)."""
+        while A is its matrix: in a sweep of at least COO_MIN_SPEEDS speeds the forms assembled at every
+        speed (the stiffness) are inserted through PETSc's COO map (compat.CellAssembler)."""
         self._count(name)
         assembler = self._assemblers.get(name)
         if assembler is None or not assembler.serves(A):
-            assembler = self._assemblers[name] = compat.matrix_assembler(A, self.form(name), self.bcs, diagonal)
+            many = len(self.rotation.speeds) >= COO_MIN_SPEEDS
+            assembler = self._assemblers[name] = compat.matrix_assembler(A, self.form(name), self.bcs, diagonal,
+                                                                         many)
         return assembler()
 
     @property

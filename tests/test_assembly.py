@@ -92,16 +92,33 @@ def test_forms_it_does_not_take_go_to_dolfinxs_assembler(monkeypatch):
     assert not compat.CellAssembler.takes(compat.create_matrix(a), a)
 
 
+@pytest.mark.parametrize("speeds, coo", [(2, False), (6, True)])
+def test_only_a_sweep_of_several_speeds_pays_the_coo_set_up(speeds, coo):
+    """The COO map's set-up (0.12 s once per matrix on the demo's solid) pays back after about five
+    assemblies: a run of 2 speeds keeps dolfinx's insertion (its pattern, bc entries and all), a sweep of
+    fem.COO_MIN_SPEEDS = 6 inserts the tangent through the map (no bc entries but the diagonal)."""
+    from rotblade import study
+    model = _model("solid3d", rotation={"speed_fractions": list(np.linspace(0.0, 1.0, speeds))})
+    study.modes_at(model, OMEGA0, 4)
+    a = model.form("tangent")
+    B = compat.assemble_matrix(compat.create_matrix(a), a, model.bcs, 1.0)
+    K = model.create_matrix()
+    assert (K.getInfo()["nz_used"] < B.getInfo()["nz_used"]) == coo
+    assert _products_differ(K, B) < PRODUCT_TOLERANCE
+
+
 def test_the_frequencies_do_not_depend_on_the_insertion(monkeypatch):
     """The solid at ω0 with Coriolis, the study's whole path (Newton on the lagged LU, the shared
     factorisation, PEP): COO insertion and dolfinx's give the same frequencies to round-off and the
     equilibrium's tolerance (‖R‖ ≤ 1e-9 of the load: the two Newton paths end at states that differ
     within it), measured 1.0e-12 relative at most."""
     from rotblade import study
+    from rotblade.models import fem
 
     def frequencies():
         model = _model("solid3d")
         return np.array([m.frequency_rad_s for m in study.modes_at(model, [0.5 * OMEGA0, OMEGA0], 6)[-1]])
+    monkeypatch.setattr(fem, "COO_MIN_SPEEDS", 1)         # the COO path for this two-speed scene too
     coo = frequencies()
     monkeypatch.setattr(compat, "COO_MAX_ENTRIES", 0)
     dolfinx_insertion = frequencies()
