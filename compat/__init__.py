@@ -203,12 +203,17 @@ def matrix_assembler(A, a, bcs, diagonal, many=True):
     return _DolfinxAssembler(A, a, bcs, diagonal)
 
 
-class _DolfinxAssembler:
-    def __init__(self, A, a, bcs, diagonal):
-        self.A, self._args = A, (a, bcs, diagonal)
+class _MatrixAssembly:
+    """What matrix_assembler's two kinds share: the matrix A they assemble into."""
 
     def serves(self, A):
+        """Whether this assembly's matrix is A (and not destroyed)."""
         return self.A.handle == A.handle != 0
+
+
+class _DolfinxAssembler(_MatrixAssembly):
+    def __init__(self, A, a, bcs, diagonal):
+        self.A, self._args = A, (a, bcs, diagonal)
 
     def __call__(self):
         return assemble_matrix(self.A, *self._args)
@@ -249,7 +254,7 @@ _COO = _coo_functions()
 COO_MAX_ENTRIES = 20_000_000
 
 
-class CellAssembler:
+class CellAssembler(_MatrixAssembly):
     """Assembly of a bilinear form of cell integrals into one AIJ matrix, again and again, with PETSc's COO
     insertion instead of dolfinx's MatSetValuesLocal.
 
@@ -285,7 +290,7 @@ class CellAssembler:
 
     def __init__(self, A, a, bcs, diagonal):
         import cffi
-        self.A, self.a = A, a
+        self.A = A
         self._cpp = getattr(a, "_cpp_object", a)
         cell = dolfinx.fem.IntegralType.cell
         self._ffi = cffi.FFI()
@@ -300,8 +305,8 @@ class CellAssembler:
         self._cells = np.asarray(self._cpp.domains(cell, -1), dtype=np.int32)
         geometry = _adjacency_rows(mesh.geometry.dofmap)
         self._coords = np.ascontiguousarray(mesh.geometry.x[geometry[self._cells]])     # (cells, nodes, 3)
-        bs, imap = V.dofmap.index_map_bs, V.dofmap.index_map
         dofmap = V.dofmap
+        bs, imap = dofmap.index_map_bs, dofmap.index_map
         blocks = _adjacency_rows(dofmap.list if hasattr(dofmap, "list") else dofmap.map)[self._cells]
         local = (blocks[:, :, None] * bs + np.arange(bs)).reshape(len(self._cells), -1)  # unrolled, cell order
         n_local = bs * (imap.size_local + imap.num_ghosts)
@@ -322,10 +327,6 @@ class CellAssembler:
         self.values = np.zeros(rows.size)
         self.values[len(self._cells) * self._element_size:] = diagonal
         _COO[0](A, rows, cols)
-
-    def serves(self, A):
-        """Whether this assembler's matrix is A (and not destroyed)."""
-        return self.A.handle == A.handle != 0
 
     def __call__(self):
         cell = (dolfinx.fem.IntegralType.cell, -1)

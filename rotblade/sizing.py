@@ -121,9 +121,10 @@ def dofs(mtype, opts):
 
 def sparsity(mtype, opts):
     """Exact nonzeros of the FE model's matrices in dolfinx's pattern: nodes couple when an element holds
-    both, which for tensor-product elements is a product over the directions of the 1D couplings.  (Below
-    compat.COO_MAX_ENTRIES element values the stiffness is inserted through PETSc's COO map and keeps
-    fewer: no bc rows and columns but their diagonal.  The runs sizing is for are above it.)"""
+    both, which for tensor-product elements is a product over the directions of the 1D couplings.  (In a
+    sweep of at least fem.COO_MIN_SPEEDS speeds and below compat.COO_MAX_ENTRIES element values the stiffness
+    is inserted through PETSc's COO map and keeps fewer: no bc rows and columns but their diagonal.  The runs
+    sizing is for are above that bound.)"""
     o = options(mtype, opts)
     d, p = FE_MODELS[mtype], o["degree"]
 

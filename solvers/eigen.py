@@ -399,8 +399,8 @@ def nonsymmetric_shift_conflicts(defaults=PEP_DEFAULTS):
 def symmetric_krylov_shift_conflict(options):
     """Whether a model whose own eigen `options` solve the shift-and-invert by a symmetric-only Krylov method
     (the AMG path's CG) meets a PEP target σ ≠ 0 in the options database, which does not override that
-    method: P(σ) is not symmetric and nothing replaces the CG exactly (SYMMETRIC_ONLY).  rotblade/cli.py
-    refuses it before anything is computed; _pep_defaults raises it for a library caller."""
+    method: P(σ) is not symmetric and nothing replaces the CG exactly (SYMMETRIC_ONLY).
+    rotblade.runner.amg_shift_conflicts refuses it before anything is computed (run and batch); _pep_defaults raises it for a library caller."""
     defaults = {**PEP_DEFAULTS, **options}
     return (_pep_shift_is_nonsymmetric(defaults) and defaults.get("st_ksp_type") in SYMMETRIC_ONLY["st_ksp_type"][0]
             and not PETSc.Options().hasName("st_ksp_type"))

@@ -248,7 +248,7 @@ def test_dof_formula_is_the_models_ndofs(mtype, opts):
     """sizing.dofs is model.ndofs; for the FE models `held` is the number of Dirichlet rows (zero
     diagonal in M) and the sparsity formula is the number of nonzeros of K in dolfinx's pattern (the
     pattern of every stiffness above compat.COO_MAX_ENTRIES element values, the sizes sizing is for;
-    below it compat.CellAssembler's K holds fewer: its bc rows and columns only their diagonal)."""
+    below it, in a sweep of fem.COO_MIN_SPEEDS speeds, compat.CellAssembler's K holds fewer: its bc rows and columns only their diagonal)."""
     import numpy as np
     from rotblade import sizing
     model = _built(mtype, opts)
