@@ -159,3 +159,14 @@ def test_solver_type_names_are_checked_against_petsc_and_slepc():
         found = {name: (value, what) for name, value, what, allowed in invalid_types(given)}
     assert found == {"pep_type": ("tor", "SLEPc PEP type"), "st_pc_factor_mat_solver_type": ("mumsp", "MatSolverType"),
                      "equilibrium_snes_type": ("newton", "SNES type"), "ksp_type": ("GMRES", "KSP type")}
+
+
+def test_a_singleton_names_open_mpis_ob1_layer_and_a_launched_run_keeps_its_own():
+    """rotblade/__init__.py: a run without a launcher starts Open MPI on ob1 (its network probes
+    otherwise cost 0.2 s of wall time per command); under mpirun, srun or MPICH's hydra, or with the
+    user's own choice of layer, nothing is set."""
+    from rotblade import LAUNCHER_VARIABLES, singleton_transport
+    assert singleton_transport({"HOME": "/root"}) == {"OMPI_MCA_pml": "ob1"}
+    for var in LAUNCHER_VARIABLES:
+        assert singleton_transport({var: "0"}) == {}
+    assert singleton_transport({"OMPI_MCA_pml": "ucx"}) == {}
