@@ -195,6 +195,12 @@ def _main(argv=None):
         return 2
     _interrupted.clear()
     args = parser.parse_args(own)
+    if args.command in ("run", "tables", "batch"):
+        from rotblade.models.beams.compiled import setting_error
+        if setting_error():
+            if _rank0():
+                _error(setting_error())
+            return 2
     from rotblade import interrupt
     interrupt.install()
     if args.command == "run":

@@ -106,6 +106,9 @@ FAULT_CASES = [
     ("petsc-option-bad-type-environment", {"scene": {"model": GEBT + SOLID}, "env": {"PETSC_OPTIONS": "-st_pc_type lux"}},
      2, "an unknown type in the PETSC_OPTIONS variable, which PETSc reads at start-up: refused up front too",
      "PETSc option -st_pc_type lux (from PETSC_OPTIONS or a PETSc options file): not a PC type"),
+    ("compiled-setting-not-a-boolean", {"env": {"ROTBLADE_COMPILED": "maybe"}}, 2,
+     "ROTBLADE_COMPILED (GEBT's compiled point derivatives) neither on nor off: refused up front, where it "
+     "once counted as on", "environment variable ROTBLADE_COMPILED='maybe': neither on (1, true, yes, on) nor off"),
     ("petsc-option-symmetric-solver-nonzero-shift", {"scene": {"model": GEBT + SOLID},
                                                      "args": ["-pep_target", "10", "-st_pc_type", "cholesky"]}, 2,
      "an LDLᵀ asked for the PEP's shift-and-invert about σ ≠ 0, where P(σ) = K + σG + σ²M is not symmetric: "

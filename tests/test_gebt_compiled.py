@@ -71,6 +71,20 @@ def test_without_the_library_the_numpy_forms_serve(fresh, fault, why):
     assert np.max(np.abs(f1 - f0) / f0) <= 1e-10
 
 
+@pytest.mark.parametrize("value, on", [("1", True), ("On", True), (" yes", True), ("off", False), ("FALSE", False)])
+def test_the_switch_reads_on_and_off_values_and_refuses_others(fresh, value, on):
+    """ROTBLADE_COMPILED: the boolean spellings, any case; any other value is an error naming the variable
+    and the values allowed (the command line's exit 2: tests/test_faults.py), not silently "on"."""
+    monkeypatch, _ = fresh
+    monkeypatch.setenv("ROTBLADE_COMPILED", value)
+    assert compiled.setting_error() is None
+    assert (compiled.library() is not None) == on
+    monkeypatch.setattr(compiled, "_state", {"lib": None, "tried": False, "reason": None})
+    monkeypatch.setenv("ROTBLADE_COMPILED", "maybe")
+    with pytest.raises(ValueError, match=r"ROTBLADE_COMPILED='maybe': neither on \(1, true, yes, on\) nor off"):
+        compiled.library()
+
+
 @pytest.mark.parametrize("elements", [8, 32])
 def test_finer_meshes_agree_to_their_round_off_bound(elements):
     """On finer meshes the lowest frequency is known only to ε‖K‖∞/(ω₁²‖M‖∞) (3.9e-8 at 8 cubic elements,

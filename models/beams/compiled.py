@@ -64,12 +64,30 @@ def _build(cc):
     return target
 
 
+#: ROTBLADE_COMPILED's values (read as PETSc reads a boolean; unset is on)
+SETTING_ON, SETTING_OFF = ("1", "true", "yes", "on"), ("0", "false", "no", "off")
+
+
+def setting_error():
+    """One line if ROTBLADE_COMPILED holds neither an on nor an off value (bad input: the command line
+    refuses it before anything is computed, library() raises it), else None."""
+    raw = os.environ.get("ROTBLADE_COMPILED")
+    if raw is None or raw.strip().lower() in SETTING_ON + SETTING_OFF:
+        return None
+    return (f"environment variable ROTBLADE_COMPILED={raw!r}: neither on ({', '.join(SETTING_ON)}) "
+            f"nor off ({', '.join(SETTING_OFF)})")
+
+
 def library():
-    """The loaded library (its functions typed), or None (see reason())."""
+    """The loaded library (its functions typed), or None (see reason()); ValueError for a
+    ROTBLADE_COMPILED that is neither on nor off."""
+    bad = setting_error()
+    if bad:
+        raise ValueError(bad)
     if _state["tried"]:
         return _state["lib"]
     _state["tried"] = True
-    if os.environ.get("ROTBLADE_COMPILED", "1").strip().lower() in ("0", "false", "no", "off"):
+    if os.environ.get("ROTBLADE_COMPILED", "1").strip().lower() in SETTING_OFF:
         _state["reason"] = "ROTBLADE_COMPILED is off"
         return None
     cc = _compiler()
