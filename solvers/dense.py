@@ -212,14 +212,19 @@ def _solve_scaled(K, G, M, n_modes, method, sigma):
             raise ValueError("shift_invert needs n_modes")
         k = min(2 * n_modes + 2, 2 * n - 2)
         Qs = K + sigma * G + sigma ** 2 * M
-        lu = scipy.linalg.lu_factor(Qs)
+        lu, piv = scipy.linalg.lu_factor(Qs)
         GsM = G + sigma * M
+        getrs = lapack.get_lapack_funcs("getrs", (lu,))
 
         def matvec(z):
-            # (A − σB)⁻¹ B z for the companion pencil; z = [x; y]
+            # (A − σB)⁻¹ B z for the companion pencil; z = [x; y].  LAPACK's ?getrs straight (ARPACK
+            # calls this some 50 times a solve: scipy's lu_solve checks its input for NaN each time)
             x, y = z[:n], z[n:]
-            a = -scipy.linalg.lu_solve(lu, M @ y + GsM @ x)
-            return np.concatenate([a, x + sigma * a])
+            a, _ = getrs(lu, piv, M @ y + GsM @ x)
+            out = np.empty(2 * n)
+            out[:n] = -a
+            out[n:] = x - sigma * a
+            return out
 
         op = scipy.sparse.linalg.LinearOperator((2 * n, 2 * n), matvec=matvec, dtype=float)
         v0 = np.ones(2 * n)                                  # deterministic start
