@@ -95,6 +95,20 @@ def children_cpu():
     return ru.ru_utime + ru.ru_stime
 
 
+def compile_bytecode():
+    """Byte-compile rotblade's modules, as pip does when it installs a package: the timed commands then
+    load them as an installed rotblade does.  (An editable install compiles nothing, and where the
+    environment sets PYTHONDONTWRITEBYTECODE, as this workplace's does, every process would otherwise
+    compile all of rotblade again: about 0.1 s of CPU per command.)  The caches go to __pycache__
+    beside the sources, which git ignores."""
+    import compileall
+    import importlib.util
+    for pkg in ("rotblade", "rotblade.readers", "rotblade.forms", "rotblade.models", "rotblade.models.beams",
+                "rotblade.solvers", "rotblade.compat"):
+        for folder in importlib.util.find_spec(pkg).submodule_search_locations:
+            compileall.compile_dir(folder, maxlevels=0, quiet=1)
+
+
 def run_cli(args, timeout, env=None):
     """`rotblade ARGS` as a process: (wall seconds, CPU seconds of the process); `env`: variables set over
     the MPI-ready environment."""
@@ -329,7 +343,8 @@ def page(P, R):
     stick_txt = (f"{min(stick):.2f}–{max(stick):.2f} ms" if stick else "—")
     lines = [
         "Issue 13's targets, measured by `bench/performance.py` in one run.", "",
-        f"Conditions: {P['conditions']}  One BLAS/OpenMP thread.  Yardstick for targets in seconds: pyBModes "
+        f"Conditions: {P['conditions']}  One BLAS/OpenMP thread.  rotblade's modules byte-compiled beforehand, "
+        "as an installed package's are (`compile_bytecode`).  Yardstick for targets in seconds: pyBModes "
         f"{peers.PYBMODES_MAIN} elements, one speed, median CPU time of 7, read before and after each such "
         "measurement: "
         f"{stick_txt} today.  The issue's 3.0 ms (quiet machine) matches pyBModes' documented call with its "
@@ -580,6 +595,7 @@ def main(argv=None):
             skipped[name] = f"not run to the end: past {e.timeout:.0f} s wall on this loaded machine"
             print(f"{name}: {skipped[name]}", flush=True)
 
+    compile_bytecode()
     with tempfile.TemporaryDirectory(prefix="rotblade-perf-") as d:
         stick = Yardstick(d)
         try:
