@@ -44,6 +44,23 @@ BEAMDYN_TO_BLADE = np.array([[0.0, 0.0, 1.0],
 #: the dense eigen solve loses 1e-5 at 1e3 × EA and 1e-4 at 1e4 × EA (tests/test_sections.py).
 SHEAR_RIGID_FACTOR = 1.0e2
 
+#: EA L²/EI of an axially rigid beam: ElastoDyn's EA stand-in (rotblade/readers/elastodyn.py) and the
+#: ceiling of the shear stand-in.  A file's EA can itself be a placeholder for "inextensible" — BModes'
+#: NREL 5-MW deck has EA L²/EI = 3.8e9 (1.8e16 N) — and SHEAR_RIGID_FACTOR × that EA put a stiffness
+#: contrast into K beyond double precision: GEBT's flap 1 came out 3.5 % high at 64 elements of degree 4,
+#: with no warning.  So a blade's stand-in is kGA = SHEAR_RIGID_FACTOR × min(EA, AXIAL_RIGID_FACTOR ×
+#: max(EI)/L²): the shear correction to the n-th bending frequency stays ~ (k_n L)²/1e6 (k_n L = 1.9,
+#: 4.7, 7.9 for a cantilever's first three) and K's contrast that of a real blade.
+AXIAL_RIGID_FACTOR = 1.0e4
+
+
+def shear_stand_in(EA, EI_flap, EI_edge, length=None):
+    """kGA of a section given without one (Euler–Bernoulli data): SHEAR_RIGID_FACTOR × EA, for a blade of
+    `length` at most SHEAR_RIGID_FACTOR × AXIAL_RIGID_FACTOR × max(EI)/L² (AXIAL_RIGID_FACTOR)."""
+    if length is None:
+        return SHEAR_RIGID_FACTOR * EA
+    return SHEAR_RIGID_FACTOR * min(EA, AXIAL_RIGID_FACTOR * max(EI_flap, EI_edge) / length ** 2)
+
 #: relative asymmetry |A − Aᵀ| / max|diag A| a matrix read from a file may have (printed digits)
 SYMMETRY_TOLERANCE = 1.0e-6
 
@@ -439,13 +456,14 @@ def _pairs(value, n, what):
 
 def scalar_section(mass, flap_inertia, edge_inertia, EI_flap, EI_edge, GJ, EA, shear_flap=None,
                    shear_edge=None, twist=0.0, inertia_twist=None, cg=(0.0, 0.0),
-                   shear_centre=(0.0, 0.0), tension_centre=(0.0, 0.0)):
+                   shear_centre=(0.0, 0.0), tension_centre=(0.0, 0.0), length=None):
     """(K, M) of one section from the scalar description (docs/sections.md, "The scalar description").
 
     Stiffnesses are about the section's principal axes, which are turned by `twist` [rad] about the
     span (right-handed about +x) from the blade's y, z axes: EI_flap about the principal y (κ2),
     EI_edge about the principal z (κ3), EA at the tension centre, shear_edge (Γ2) and shear_flap (Γ3)
-    at the shear centre, GJ about it; shear stiffnesses default to SHEAR_RIGID_FACTOR × EA.
+    at the shear centre, GJ about it; shear stiffnesses default to `shear_stand_in` (SHEAR_RIGID_FACTOR × EA,
+    capped for a blade of `length` [m]).
     Mass moments of inertia per length are about the centre of mass, principal axes turned by
     `inertia_twist` (default: twist): flap_inertia = ∫ρ z'² (about y'), edge_inertia = ∫ρ y'²
     (about z').  cg, shear_centre, tension_centre: (y, z) in the blade frame [m].
@@ -453,8 +471,10 @@ def scalar_section(mass, flap_inertia, edge_inertia, EI_flap, EI_edge, GJ, EA, s
         K = Tᵀ P(θ) diag(EA, kGA_edge, kGA_flap, GJ, EI_flap, EI_edge) P(θ)ᵀ T      (T: offset_transformation)
         M = [[m 1, m η̃ᵀ], [m η̃, I_cg + m(|η|² 1 − ηηᵀ)]],  I_cg = R(θ_i) diag(i_f + i_e, i_f, i_e) R(θ_i)ᵀ
     """
-    shear_flap = SHEAR_RIGID_FACTOR * EA if shear_flap is None else shear_flap
-    shear_edge = SHEAR_RIGID_FACTOR * EA if shear_edge is None else shear_edge
+    if shear_flap is None or shear_edge is None:
+        rigid = shear_stand_in(EA, EI_flap, EI_edge, length)
+        shear_flap = rigid if shear_flap is None else shear_flap
+        shear_edge = rigid if shear_edge is None else shear_edge
     Kp = np.diag([EA, shear_edge, shear_flap, GJ, EI_flap, EI_edge]).astype(float)
     K = rotate6(Kp, span_rotation(twist)) if twist else Kp
     if any(tension_centre) or any(shear_centre):

@@ -232,8 +232,9 @@ def read_section_file(path):
     return f.path, cols, row_lines
 
 
-def sections_from_columns(path, cols, row_lines, multipliers=None):
-    """SectionTable of the (multiplied) BModes columns (module docstring: the conversion)."""
+def sections_from_columns(path, cols, row_lines, multipliers=None, length=None):
+    """SectionTable of the (multiplied) BModes columns (module docstring: the conversion); `length` [m]
+    caps the shear stand-in of a file without shear columns (models.sections.shear_stand_in)."""
     mult = multipliers or {}
     c = {k: v * mult.get(MULTIPLIERS.get(k), 1.0) for k, v in cols.items()}
     twist = -np.radians(c["str_tw"])
@@ -247,7 +248,8 @@ def sections_from_columns(path, cols, row_lines, multipliers=None):
                               shear_flap=c["flp_shr_stff"][i] if "flp_shr_stff" in c else None,
                               shear_edge=c["edge_shr_stff"][i] if "edge_shr_stff" in c else None,
                               twist=twist[i], inertia_twist=inertia_twist[i], cg=at(c["cg_offst"][i]),
-                              shear_centre=at(c["sc_offst"][i]), tension_centre=at(c["tc_offst"][i]))
+                              shear_centre=at(c["sc_offst"][i]), tension_centre=at(c["tc_offst"][i]),
+                              length=length)
         K.append(k)
         M.append(m)
     return section_table(path, c["sec_loc"], np.array(K), np.array(M), row_lines), twist
@@ -269,13 +271,13 @@ def read(path):
         fail(f.path, lines["sec_props_file"], "sec_props_file", v["sec_props_file"],
              f"no such file ({sec})")
     spath, cols, row_lines = read_section_file(sec)
-    table, twist = sections_from_columns(spath, cols, row_lines, v)
+    table, twist = sections_from_columns(spath, cols, row_lines, v, length=v["radius"] - v["hub_rad"])
     ignored = ["nselt, el_loc (BModes' own mesh; a rotblade model has its resolution)",
                "echo, modepr, TabDelim, mid_node_tw (BModes' output options)"]
     tip = TipMass(v["tip_mass"], v["cm_loc"], v.get("cm_axial", 0.0),
                   tuple(v[k] for k in ("ixx_tip", "iyy_tip", "izz_tip", "ixy_tip", "izx_tip", "iyz_tip")))
     if "flp_shr_stff" not in cols:
-        ignored.append("no shear stiffness in the section file: shear-rigid sections (SHEAR_RIGID_FACTOR × EA)")
+        ignored.append("no shear stiffness in the section file: shear-rigid sections (models.sections.shear_stand_in)")
     return BladeFile(path=f.path, format=FORMAT, title=title, sections=table,
                      length=v["radius"] - v["hub_rad"], hub_radius=v["hub_rad"],
                      precone=math.radians(v["precone"]), pitch=math.radians(v["bl_thp"]),

@@ -21,7 +21,7 @@ import difflib
 
 import numpy as np
 
-from rotblade.models.sections import scalar_section
+from rotblade.models.sections import AXIAL_RIGID_FACTOR, scalar_section
 
 from .common import HEADER, BladeFile, Lines, check_stations, fail, label_of, parse_number, section_table
 
@@ -35,8 +35,8 @@ COLUMNS_FAST7 = ("GJStff", "EAStff", "Alpha", "FlpIner", "EdgIner", "PrecrvRef",
                  "FlpcgOf", "EdgcgOf", "FlpEAOf", "EdgEAOf")
 POSITIVE = ("BMassDen", "FlpStff", "EdgStff", "GJStff", "EAStff", "FlpIner", "EdgIner")
 
-#: EA stand-in of a file without it: RIGID_FACTOR × max(EI_flap, EI_edge) / L²
-RIGID_FACTOR = 1.0e4
+#: EA stand-in of a file without it: RIGID_FACTOR × max(EI_flap, EI_edge) / L² (models.sections)
+RIGID_FACTOR = AXIAL_RIGID_FACTOR
 
 
 def looks_like(text):
@@ -138,7 +138,7 @@ def read(path, length=None):
         cg = (-cols.get("EdgcgOf", np.zeros(n))[i], cols.get("FlpcgOf", np.zeros(n))[i])
         tc = (-cols.get("EdgEAOf", np.zeros(n))[i], cols.get("FlpEAOf", np.zeros(n))[i])
         k, mm = scalar_section(m[i], i_flap[i], i_edge[i], EIf[i], EIe[i], GJ[i], EA[i],
-                               twist=twist[i], cg=cg, tension_centre=tc)
+                               twist=twist[i], cg=cg, tension_centre=tc, length=length)
         K.append(k)
         M.append(mm)
     table = section_table(f.path, cols["BlFract"], np.array(K), np.array(M), row_lines)
