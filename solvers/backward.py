@@ -24,7 +24,9 @@ def coefficient_norm(A):
 
 
 def backward_error(residual_norm, lam, x_norm, norms):
-    """η from ‖P(λ)x‖₂, λ, ‖x‖₂ and the coefficient norms (‖K‖_F, ‖G‖_F, ‖M‖_F)."""
+    """η from ‖P(λ)x‖₂, λ, ‖x‖₂ and the coefficient norms (‖K‖_F, ‖G‖_F, ‖M‖_F); of many pairs at once
+    given arrays (an array back), else a float."""
     nK, nG, nM = norms
-    lam = abs(lam)
-    return float(residual_norm / ((nK + lam * nG + lam ** 2 * nM) * x_norm))
+    lam = np.abs(lam)
+    eta = residual_norm / ((nK + lam * nG + lam ** 2 * nM) * x_norm)
+    return eta if np.ndim(eta) else float(eta)

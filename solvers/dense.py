@@ -74,8 +74,7 @@ def backward_errors(K, G, M, lams, X):
     if G is not None:
         R = R + (G @ X) * lams
     norms = tuple(coefficient_norm(A) for A in (K, G, M))
-    return np.array([backward.backward_error(r, lam, x, norms) for r, lam, x in
-                     zip(np.linalg.norm(R, axis=0), lams, np.linalg.norm(X, axis=0))])
+    return backward.backward_error(np.linalg.norm(R, axis=0), lams, np.linalg.norm(X, axis=0), norms)
 
 
 def _select(lams, X, n_modes):
