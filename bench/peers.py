@@ -36,6 +36,7 @@ for _k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import argparse                                                      # noqa: E402
 import json                                                          # noqa: E402
+import re                                                            # noqa: E402
 import subprocess                                                    # noqa: E402
 import sys                                                           # noqa: E402
 import tempfile                                                      # noqa: E402
@@ -58,6 +59,14 @@ PYBMODES_SWEEP = (5, 10, 20, 40)
 PYBMODES_CONVERGED = 320
 GEBT_CASES = ((2, 3), (3, 3), (2, 4), (4, 3))      # (elements, degree); (4, 3) is the paper's 72 DOFs
 GEBT_CONVERGED = (64, 4)
+
+#: the NREL 5-MW blade: the BModes deck pyBModes ships (peers_pybmodes.EXAMPLES), read by both codes
+#: (rotblade: rotblade.readers.bmodes), one speed at rated, 12.1 rpm, from rest
+OMEGA_5MW = 12.1 * np.pi / 30.0
+PYBMODES_5MW = (10, 20, 40, 80)        # equispaced elements (pyBModes' refine_deck_mesh)
+PYBMODES_5MW_MAIN = 20                 # the deck's own element count: the reference of this blade's ratios
+GEBT_5MW = ((5, 3), (10, 3), (20, 3))
+GEBT_5MW_CONVERGED = (64, 4)
 
 
 # -- pyBModes worker ---------------------------------------------------------------------------
@@ -103,22 +112,28 @@ def pybmodes_families(modes):
 
 # -- the items timed ---------------------------------------------------------------------------
 class PyBModesItem:
-    def __init__(self, worker, folder, blade, elements, api=False):
-        self.worker, self.elements, self.api = worker, elements, api
-        deck = worker.ask(cmd="deck", dir=str(folder), blade=blade, elements=elements)
-        self.bmi, self.ndofs = deck["bmi"], deck["ndofs"]
+    """pyBModes on `elements` elements: the paper blade's deck written from `blade`, or (`deck`, a .bmi
+    pyBModes ships) that deck re-gridded; one speed at `omega`."""
+
+    def __init__(self, worker, folder, blade, elements, api=False, deck=None, omega=OMEGA0):
+        self.worker, self.elements, self.api, self.omega = worker, elements, api, omega
+        if deck is None:
+            ans = worker.ask(cmd="deck", dir=str(folder), blade=blade, elements=elements)
+        else:
+            ans = worker.ask(cmd="refined", bmi=deck, elements=elements)
+        self.bmi, self.ndofs = ans["bmi"], ans["ndofs"]
         self.name = f"pyBModes {elements} el." + (", `RotatingBlade.run()` defaults" if api else "")
         self.kind, self.coriolis = "pybmodes", False
         self.reference = ("pybmodes", False)
 
     def once(self):
-        ans = self.worker.ask(cmd="solve", bmi=self.bmi, omega=OMEGA0, modes=NMODES, repeats=1, api=self.api)
+        ans = self.worker.ask(cmd="solve", bmi=self.bmi, omega=self.omega, modes=NMODES, repeats=1, api=self.api)
         self.freqs = pybmodes_families(ans["modes"])
         return {"total": ans["seconds"][0], "cpu": ans["cpu_seconds"][0]}
 
     def warm(self, calls):
         """CPU seconds of `calls` consecutive speeds, each timed (pyBModes' worker loops)."""
-        ans = self.worker.ask(cmd="solve", bmi=self.bmi, omega=OMEGA0, modes=NMODES, repeats=calls, api=self.api)
+        ans = self.worker.ask(cmd="solve", bmi=self.bmi, omega=self.omega, modes=NMODES, repeats=calls, api=self.api)
         return ans["cpu_seconds"]
 
 
@@ -127,13 +142,29 @@ class PyBModesItem:
 PYBMODES_PHYSICS = "GEBT 2 × p3, Coriolis off, linear prestress (pyBModes' physics)"
 
 
-class GEBTItem:
-    def __init__(self, elements, degree, coriolis, equilibrium="nonlinear"):
+def gebt_model(elements, degree, coriolis, equilibrium="nonlinear", deck=None):
+    """rotblade's GEBT on the paper blade, or on the blade of a BModes `deck` as `rotblade run deck.bmi`
+    reads it (hub radius, precone, pitch from the file)."""
+    if deck is None:
         from rotblade.examples import paper_model
         from rotblade.models.spec import Effects
+        return paper_model("gebt", effects=Effects(coriolis=coriolis, equilibrium=equilibrium),
+                           resolution=elements, degree=degree)
+    from mpi4py import MPI
+    from rotblade import registry
+    from rotblade.scene import blade_file_scene, parse
+    raw = blade_file_scene(deck)
+    raw["model"] = [{"name": "gebt", "type": "gebt", "resolution": elements, "degree": degree}]
+    raw["effects"] = {"coriolis": coriolis, "equilibrium": equilibrium}
+    scene = parse(raw, path=str(deck))
+    return registry.build(scene.models[0], scene, MPI.COMM_WORLD)
+
+
+class GEBTItem:
+    def __init__(self, elements, degree, coriolis, equilibrium="nonlinear", deck=None, omega=OMEGA0):
         from rotblade.study import SpeedSolver
-        self.model = paper_model("gebt", effects=Effects(coriolis=coriolis, equilibrium=equilibrium),
-                                 resolution=elements, degree=degree)
+        self.model = gebt_model(elements, degree, coriolis, equilibrium, deck)
+        self.omega = omega
         self.solver = SpeedSolver(self.model, NMODES)
         self.ndofs, self.coriolis, self.kind = self.model.ndofs, coriolis, "gebt"
         self.reference = ("gebt" if equilibrium == "nonlinear" else "gebt " + equilibrium, coriolis)
@@ -147,13 +178,14 @@ class GEBTItem:
         from rotblade.study import pick_families
         self.model.reset()
         c0, t0 = time.process_time(), time.perf_counter()
-        res = self.solver.solve(OMEGA0, None)
+        res = self.solver.solve(self.omega, None)
         total, cpu = time.perf_counter() - t0, time.process_time() - c0
         p = pick_families(res.modes)
         self.freqs = np.array([p[k].frequency_rad_s for k in FAMILIES])
         s = dict(res.seconds)
         s["total"], s["cpu"] = total, cpu
         s["newton_iterations"] = (res.equilibrium or {}).get("iterations")
+        s["continuation_steps"] = len((res.equilibrium or {}).get("continuation_steps") or [])
         return s
 
     def warm(self, calls):
@@ -162,8 +194,8 @@ class GEBTItem:
     def operators(self):
         """K, G, M at the equilibrium at ω0 (the model is left there)."""
         self.model.reset()
-        self.solver.solve(OMEGA0, None)
-        return self.model.operators(OMEGA0)
+        self.solver.solve(self.omega, None)
+        return self.model.operators(self.omega)
 
 
 class DenseItem:
@@ -214,47 +246,34 @@ def converged_references(worker, folder, blade):
     return ref
 
 
-def measure(repeats=21, warmup=2, log=print):
-    """The whole comparison: a dict with the rows (per item: DOFs, errors, times, ratios), the
-    references and the conditions.  bench/performance.py calls this for its same-run figures."""
-    from rotblade.models.beams import paper
-    blade = dict(paper.BLADE)
-    load0, mark = os.getloadavg()[0], busy_since_boot()
-    worker = PyBModes()
-    try:
-        with tempfile.TemporaryDirectory(prefix="rotblade-peers-") as d:
-            ref = converged_references(worker, d, blade)
-            items = [PyBModesItem(worker, d, blade, n) for n in PYBMODES_SWEEP]
-            items.append(PyBModesItem(worker, d, blade, PYBMODES_MAIN, api=True))
-            gebt = [GEBTItem(e, p, c) for e, p in GEBT_CASES for c in (True, False)]
-            gebt.append(GEBTItem(*GEBT_CASES[0], False, equilibrium="linear_prestress"))
-            items += gebt
-            items += [DenseItem(g) for g in gebt if (g.elements, g.degree) == GEBT_CASES[0] and g.reference[0] == "gebt"]
-            main = next(i for i in items if i.kind == "pybmodes" and i.elements == PYBMODES_MAIN and not i.api)
-            others = [i for i in items if i is not main]
-            samples = {id(i): [] for i in items}
-            ratios = {id(i): {"total": [], "cpu": []} for i in items}
-            for r in range(warmup + repeats):
-                # main, X1, main, X2, …, Xn, main: each item between two readings of the reference
-                ref_s = [main.once()]
-                for i in others:
-                    s = i.once()
-                    ref_s.append(main.once())
-                    if r >= warmup:
-                        samples[id(i)].append(s)
-                        for key in ("total", "cpu"):
-                            ratios[id(i)][key].append(s[key] / np.sqrt(ref_s[-2][key] * ref_s[-1][key]))
-                if r >= warmup:
-                    samples[id(main)].extend(ref_s)
-                    for key in ("total", "cpu"):
-                        ratios[id(main)][key].extend([1.0] * len(ref_s))
-                if r == warmup or (r + 1) % 5 == 0:
-                    log(f"round {r + 1}/{warmup + repeats}: pyBModes {PYBMODES_MAIN} el. "
-                        f"{1e3 * np.median([x['total'] for x in ref_s]):.2f} ms", flush=True)
-            warm = warm_blocks(main, [i for i in others if hasattr(i, "warm")])
-    finally:
-        worker.close()
-    load1, others = os.getloadavg()[0], others_share(mark)       # the worker waited for: its CPU is ours
+def interleaved(main, others, repeats, warmup, log, label):
+    """Rounds of main, X1, main, X2, …, Xn, main: each item between two readings of the reference `main`.
+    ({id: [samples]}, {id: {"total": [ratios], "cpu": [ratios]}}) of the counted rounds."""
+    items = [main, *others]
+    samples = {id(i): [] for i in items}
+    ratios = {id(i): {"total": [], "cpu": []} for i in items}
+    for r in range(warmup + repeats):
+        ref_s = [main.once()]
+        for i in others:
+            s = i.once()
+            ref_s.append(main.once())
+            if r >= warmup:
+                samples[id(i)].append(s)
+                for key in ("total", "cpu"):
+                    ratios[id(i)][key].append(s[key] / np.sqrt(ref_s[-2][key] * ref_s[-1][key]))
+        if r >= warmup:
+            samples[id(main)].extend(ref_s)
+            for key in ("total", "cpu"):
+                ratios[id(main)][key].extend([1.0] * len(ref_s))
+        if r == warmup or (r + 1) % 5 == 0:
+            log(f"{label} round {r + 1}/{warmup + repeats}: {main.name} "
+                f"{1e3 * np.median([x['total'] for x in ref_s]):.2f} ms", flush=True)
+    return samples, ratios
+
+
+def table_rows(items, samples, ratios, ref, omega, warm=None):
+    """One row per item: DOFs, times and ratios (median, min, max over the rounds), the GEBT parts, and
+    the errors against the item's own code's converged solution `ref[(kind, coriolis, omega)]`."""
     rows = []
     for i in items:
         ss = samples[id(i)]
@@ -277,24 +296,117 @@ def measure(repeats=21, warmup=2, log=print):
             row["ms_without_labels"] = 1e3 * float(np.median(tot * share))
             row["cpu_ratio_without_labels"] = float(np.median(rc * share))
             row["newton_iterations"] = ss[-1]["newton_iterations"]
+            row["continuation_steps"] = ss[-1]["continuation_steps"]
             row["elements"], row["degree"] = i.elements, i.degree
         if i.kind == "pybmodes":
             row["elements"], row["api"] = i.elements, i.api
-        if id(i) in warm:
+        if warm and id(i) in warm:
             row.update(warm[id(i)])
         if i.freqs is not None:
-            own = ref[(*i.reference, OMEGA0)]
+            own = ref[(*i.reference, omega)]
             err = i.freqs / own - 1.0
             row["frequencies"] = [float(f) for f in i.freqs]
             row["error_flap"] = float(np.max(np.abs(err[:2])))
             row["error_lag"] = float(abs(err[2]))
             row["errors"] = [float(e) for e in err]
         rows.append(row)
-    return {"rows": rows, "reference": {f"{k[0]}|coriolis={k[1]}|omega={k[2]}": [float(x) for x in v]
-                                        for k, v in ref.items()},
+    return rows
+
+
+def _reference_doc(ref):
+    return {f"{k[0]}|coriolis={k[1]}|omega={k[2]}": [float(x) for x in v] for k, v in ref.items()}
+
+
+def measure(repeats=21, warmup=2, log=print):
+    """The whole comparison: a dict with the rows (per item: DOFs, errors, times, ratios), the
+    references and the conditions.  bench/performance.py calls this for its same-run figures."""
+    from rotblade.models.beams import paper
+    blade = dict(paper.BLADE)
+    load0, mark = os.getloadavg()[0], busy_since_boot()
+    worker = PyBModes()
+    try:
+        with tempfile.TemporaryDirectory(prefix="rotblade-peers-") as d:
+            ref = converged_references(worker, d, blade)
+            items = [PyBModesItem(worker, d, blade, n) for n in PYBMODES_SWEEP]
+            items.append(PyBModesItem(worker, d, blade, PYBMODES_MAIN, api=True))
+            gebt = [GEBTItem(e, p, c) for e, p in GEBT_CASES for c in (True, False)]
+            gebt.append(GEBTItem(*GEBT_CASES[0], False, equilibrium="linear_prestress"))
+            items += gebt
+            items += [DenseItem(g) for g in gebt if (g.elements, g.degree) == GEBT_CASES[0] and g.reference[0] == "gebt"]
+            main = next(i for i in items if i.kind == "pybmodes" and i.elements == PYBMODES_MAIN and not i.api)
+            others = [i for i in items if i is not main]
+            samples, ratios = interleaved(main, others, repeats, warmup, log, "paper blade")
+            warm = warm_blocks(main, [i for i in others if hasattr(i, "warm")])
+    finally:
+        worker.close()
+    load1, others = os.getloadavg()[0], others_share(mark)       # the worker waited for: its CPU is ours
+    rows = table_rows(items, samples, ratios, ref, OMEGA0, warm)
+    return {"rows": rows, "reference": _reference_doc(ref),
             "pybmodes_version": worker.version, "pybmodes_numpy": worker.numpy,
             "repeats": repeats, "warmup": warmup, "conditions": conditions(load0, load1, others),
             "loaded": not quiet(load0, load1, others), "load": [load0, load1], "others_share": others, "main": main.name}
+
+
+def deck_with(deck, path, **factors):
+    """A copy of BModes `deck` at `path` (rotblade.readers.bmodes.write) with section columns scaled by `factors`."""
+    from rotblade import readers
+    from rotblade.readers import bmodes
+    bf = readers.read(deck)
+    text = Path(deck).read_text()
+    sec = Path(deck).parent / re.search(r"'([^']+)'\s+sec_props_file", text).group(1)
+    _, cols, _ = bmodes.read_section_file(sec)
+    cols = {k: v * factors.get(k, 1.0) for k, v in cols.items()}
+    bmodes.write(path, cols, radius=bf.length + bf.hub_radius, hub_rad=bf.hub_radius,
+                 rot_rpm=bf.rotor_speed * 30.0 / np.pi, precone=np.degrees(bf.precone), title="EA / 1e4")
+    if bf.pitch:
+        raise ValueError("deck_with: a deck with a pitch setting is not copied")
+    return path
+
+
+def measure_nrel5mw(repeats=21, warmup=2, log=print):
+    """The NREL 5-MW blade, pyBModes' own deck in both codes, one speed at 12.1 rpm from rest: pyBModes
+    at PYBMODES_5MW elements (the reference of the ratios: PYBMODES_5MW_MAIN, the deck's own count), GEBT
+    at GEBT_5MW with the full physics (nonlinear equilibrium, Coriolis) and with pyBModes' (linear
+    prestress, no Coriolis); errors against each code's converged solution (pyBModes 320 elements, GEBT
+    GEBT_5MW_CONVERGED with the same physics)."""
+    from rotblade.study import modes_at, pick_families
+    load0, mark = os.getloadavg()[0], busy_since_boot()
+    worker = PyBModes()
+    try:
+        deck = worker.ask(cmd="example", name="nrel5mw")["bmi"]
+        ref = {}
+        conv = worker.ask(cmd="refined", bmi=deck, elements=PYBMODES_CONVERGED)
+        ans = worker.ask(cmd="solve", bmi=conv["bmi"], omega=OMEGA_5MW, modes=NMODES, repeats=1)
+        ref[("pybmodes", False, OMEGA_5MW)] = pybmodes_families(ans["modes"])
+        for kind, coriolis, equilibrium in (("gebt", True, "nonlinear"), ("gebt linear_prestress", False,
+                                                                          "linear_prestress")):
+            m = gebt_model(*GEBT_5MW_CONVERGED, coriolis, equilibrium, deck)
+            p = pick_families(modes_at(m, OMEGA_5MW, NMODES))
+            ref[(kind, coriolis, OMEGA_5MW)] = np.array([p[k].frequency_rad_s for k in FAMILIES])
+        items = [PyBModesItem(worker, None, None, n, deck=deck, omega=OMEGA_5MW) for n in PYBMODES_5MW]
+        for e, p in GEBT_5MW:
+            items.append(GEBTItem(e, p, True, deck=deck, omega=OMEGA_5MW))
+            items.append(GEBTItem(e, p, False, equilibrium="linear_prestress", deck=deck, omega=OMEGA_5MW))
+        for i in items:
+            if i.kind == "gebt" and i.reference[0] != "gebt":
+                i.name = f"GEBT {i.elements} × p{i.degree}, pyBModes' physics (linear prestress, no Coriolis)"
+        # the same deck with EA / 1e4 (EA L²/EI 3.8e5 instead of 3.8e9): what the rigid placeholder costs the
+        # nonlinear equilibrium (rotblade.limits._gebt_inextensible); errors against the deck's own reference
+        with tempfile.TemporaryDirectory(prefix="rotblade-peers-") as d:
+            softer = deck_with(deck, Path(d) / "ea_over_1e4.bmi", axial_stff=1e-4)
+            item = GEBTItem(*GEBT_5MW[1], True, deck=softer, omega=OMEGA_5MW)
+        item.name += ", the deck's EA / 1e4"
+        items.append(item)
+        main = next(i for i in items if i.kind == "pybmodes" and i.elements == PYBMODES_5MW_MAIN)
+        others = [i for i in items if i is not main]
+        samples, ratios = interleaved(main, others, repeats, warmup, log, "NREL 5-MW")
+    finally:
+        worker.close()
+    load1, others = os.getloadavg()[0], others_share(mark)
+    return {"rows": table_rows(items, samples, ratios, ref, OMEGA_5MW), "reference": _reference_doc(ref),
+            "deck": "pybmodes/" + "/".join(Path(deck).parts[-5:]), "repeats": repeats, "warmup": warmup,
+            "conditions": conditions(load0, load1, others), "loaded": not quiet(load0, load1, others),
+            "main": main.name, "omega": OMEGA_5MW}
 
 
 def warm_blocks(main, items, rounds=5, calls=WARM_CALLS):
@@ -401,10 +513,76 @@ def page(doc):
               "into a temporary folder): uniform section, ρA, ρI as the flap/edge mass moments of inertia, "
               "EI flap/edge, GJ with the Saint-Venant J of the rectangle, EA, no offsets, cantilevered root, "
               "equispaced elements.  Written by `bench/peers.py`; the figure is `peers.png`."]
+    if "nrel5mw" in doc:
+        lines += ["", *page_nrel5mw(doc["nrel5mw"], doc["pybmodes_version"])]
     return "\n".join(lines)
 
 
-def figure(doc, path):
+def page_nrel5mw(d, version):
+    R = {k: np.array(v) for k, v in d["reference"].items()}
+    w = d["omega"]
+    pyb, gl, gn = (R[f"{k}|omega={w}"] for k in ("pybmodes|coriolis=False", "gebt linear_prestress|coriolis=False",
+                                                  "gebt|coriolis=True"))
+    hz = lambda v: " | ".join(f"{x / (2 * np.pi):.4f}" for x in v)            # noqa: E731
+    rows = d["rows"]
+    lines = ["## The NREL 5-MW blade", "",
+             f"The deck pyBModes {version} ships ({d['deck']}: the BModes .bmi and its 49-station section file, "
+             "Table 2-1 of Jonkman et al. 2009 without AdjBlMs, 61.5 m, hub radius 1.5 m, precone 2.5° upwind), read "
+             "by both codes — rotblade through `rotblade.readers.bmodes`, as `rotblade run` reads a .bmi; pyBModes "
+             f"re-gridded onto N equispaced elements by its own `refine_deck_mesh`.  One speed at 12.1 rpm "
+             f"({w:.4f} rad/s) from rest, {NMODES} modes; median of {d['repeats']} rounds after {d['warmup']}, each "
+             f"item between two readings of {d['main']} (the deck's own element count), as above; single calls "
+             f"only.  Errors against each code's own converged solution: pyBModes {PYBMODES_CONVERGED} el., GEBT "
+             f"{GEBT_5MW_CONVERGED[0]} × p{GEBT_5MW_CONVERGED[1]} with the same physics.", "",
+             f"Conditions: {d['conditions']}", "",
+             "| what | DOFs | error flap 1/2 [%] | error lag 1 [%] | CPU ms per speed | ratio, CPU time | "
+             "wall ms per speed, median (min–max) | ratio, wall time | Newton it. (continuation steps) |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        newton = (f"{r['newton_iterations']} ({r['continuation_steps']})" if r["kind"] == "gebt"
+                  and r["newton_iterations"] is not None and "linear" not in r["what"] else "—")
+        lines.append(f"| {r['what']} | {r['ndofs']} | {pct(r['error_flap'])} | {pct(r['error_lag'])} | "
+                     f"{r['cpu_ms_median']:.2f} | **{r['cpu_ratio_median']:.2f}** ({r['cpu_ratio_min']:.2f}–"
+                     f"{r['cpu_ratio_max']:.2f}) | {r['ms_median']:.2f} ({r['ms_min']:.2f}–{r['ms_max']:.2f}) | "
+                     f"{r['ratio_median']:.2f} ({r['ratio_min']:.2f}–{r['ratio_max']:.2f}) | {newton} |")
+    best = lambda kind, phys: min((r for r in rows if r["kind"] == kind and phys(r)),          # noqa: E731
+                                  key=lambda r: r["error_flap"])
+    pb = best("pybmodes", lambda r: True)
+    same = [r for r in rows if r["kind"] == "gebt" and "linear" in r["what"] and r["error_flap"] <= pb["error_flap"]]
+    g = min(same, key=lambda r: r["cpu_ms_median"]) if same else None
+    lines += ["", "The converged solutions [Hz] (flap 1, flap 2, lag 1):", "",
+              "| | flap 1 | flap 2 | lag 1 |", "|---|---|---|---|",
+              f"| pyBModes, {PYBMODES_CONVERGED} el. | {hz(pyb)} |",
+              f"| GEBT {GEBT_5MW_CONVERGED[0]} × p{GEBT_5MW_CONVERGED[1]}, pyBModes' physics | {hz(gl)} |",
+              f"| GEBT {GEBT_5MW_CONVERGED[0]} × p{GEBT_5MW_CONVERGED[1]}, full physics | {hz(gn)} |",
+              "| GEBT (pyBModes' physics) / pyBModes − 1 [%] | "
+              + " | ".join(f"{100 * x:+.3f}" for x in gl / pyb - 1) + " |", ""]
+    text = (f"pyBModes' error on this tabulated deck falls slowly and not steadily with its element count "
+            f"(the table); its most accurate row here, {pb['what']}, is {pct(pb['error_flap'])} % off in flap at "
+            f"{pb['cpu_ms_median']:.1f} CPU ms.  ")
+    if g:
+        text += (f"GEBT with the same physics is as accurate or better with {g['what'].split(',')[0]} "
+                 f"({pct(g['error_flap'])} %) in {g['cpu_ms_median']:.2f} CPU ms: "
+                 f"{pb['cpu_ms_median'] / g['cpu_ms_median']:.1f} × less time.  ")
+    soft = next((r for r in rows if "EA / 1e4" in r["what"]), None)
+    hard = next((r for r in rows if soft and r["kind"] == "gebt" and r["ndofs"] == soft["ndofs"]
+                 and r["coriolis"] and r is not soft), None)
+    text += ("With its full physics GEBT first solves the nonlinear equilibrium from rest, and on this deck that "
+             "is slow: its EA is a placeholder for an inextensible blade (1.8e16 N, EA L²/EI = 3.8e9, where real "
+             "blades have 1e3–1e4), and Newton's first step from rest is refused, so the continuation in Ω² takes "
+             "the steps of the last column.  ")
+    if soft and hard:
+        text += (f"The same deck with EA / 1e4: {soft['newton_iterations']} Newton iterations "
+                 f"({soft['continuation_steps']} continuation steps) and {soft['cpu_ms_median']:.1f} CPU ms, against "
+                 f"{hard['newton_iterations']} ({hard['continuation_steps']}) and {hard['cpu_ms_median']:.1f} ms "
+                 "(rotblade says so in a warning, rotblade/limits.py).  ")
+    text += ("In a sweep the predictor starts each speed from the last one's equilibrium.  (Before the shear "
+             "stand-in was capped, docs/sections.md, this deck also lost its frequencies to round-off at 64 "
+             "elements.)  Figure: `peers_nrel5mw.png`.")
+    return lines + [text]
+
+
+def figure(doc, path, title="paper blade, one speed at ω0", at="ω0"):
     from matplotlib.figure import Figure
     fig = Figure(figsize=(6.4, 4.4))
     ax = fig.add_subplot()
@@ -412,7 +590,7 @@ def figure(doc, path):
               ("gebt", False): ("^--", "GEBT, Coriolis off")}
     for (kind, cor), (style, label) in styles.items():
         rs = [r for r in doc["rows"] if r["kind"] == kind and r["coriolis"] == cor and r.get("error_flap")
-              and not r.get("api") and r["what"] != PYBMODES_PHYSICS]
+              and not r.get("api") and "linear prestress" not in r["what"]]
         rs.sort(key=lambda r: r["cpu_ms_median"])
         if not rs:
             continue
@@ -421,6 +599,11 @@ def figure(doc, path):
             tag = f"{r['elements']} el." if kind == "pybmodes" else f"{r['elements']}×p{r['degree']}"
             ax.annotate(tag, (r["cpu_ms_median"], 100 * r["error_flap"]), fontsize=7,
                         xytext=(-34, -3) if (kind, cor) == ("gebt", False) else (4, 2), textcoords="offset points")
+    physics = [r for r in doc["rows"] if r["kind"] == "gebt" and "linear prestress" in r["what"] and r.get("error_flap")]
+    if len(physics) > 1:
+        physics.sort(key=lambda r: r["cpu_ms_median"])
+        ax.loglog([r["cpu_ms_median"] for r in physics], [100 * r["error_flap"] for r in physics], "*-", ms=9,
+                  label="GEBT, pyBModes' physics (linear prestress, no Coriolis)")
     for r in doc["rows"]:
         if r["what"] == PYBMODES_PHYSICS and r.get("error_flap"):
             ax.loglog([r["cpu_ms_median"]], [100 * r["error_flap"]], "*", ms=10,
@@ -430,8 +613,8 @@ def figure(doc, path):
             ax.annotate("dense LAPACK\n" + ("eig 2N" if r["coriolis"] else "eigh N"), (r["cpu_ms_median"], 1e-3),
                         fontsize=7, color="grey", rotation=90)
     ax.set_xlabel("CPU ms per speed (median" + (", loaded machine)" if doc["loaded"] else ")"))
-    ax.set_ylabel("worst error flap 1/2 at ω0 vs own converged [%]")
-    ax.set_title("paper blade, one speed at ω0", fontsize=10)
+    ax.set_ylabel(f"worst error flap 1/2 at {at} vs own converged [%]")
+    ax.set_title(title, fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
@@ -449,11 +632,15 @@ def main(argv=None):
         doc = json.loads((out / "peers.json").read_text())
     else:
         doc = measure(max(args.repeats, 15))
+        doc["nrel5mw"] = measure_nrel5mw(max(args.repeats, 15))
         out.mkdir(parents=True, exist_ok=True)
         (out / "peers.json").write_text(json.dumps(doc, indent=1) + "\n")
     text = page(doc)
     (out / "peers.md").write_text(text + "\n")
     figure(doc, out / "peers.png")
+    if "nrel5mw" in doc:
+        figure(doc["nrel5mw"], out / "peers_nrel5mw.png", "NREL 5-MW blade (pyBModes' deck), one speed at 12.1 rpm",
+               "12.1 rpm")
     print(text)
     return 0
 

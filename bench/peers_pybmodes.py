@@ -10,7 +10,13 @@ with rotblade's own timings, pair by pair):
     {"cmd": "deck", "dir": D, "blade": {...}, "elements": N}        -> {"bmi": path, "ndofs": n}
     {"cmd": "solve", "bmi": path, "omega": W, "modes": k, "repeats": r[, "api": true]}
         -> {"seconds": [r wall timings], "cpu_seconds": [r process CPU times], "modes": [{"frequency_rad_s", "flap", "edge", "torsion"}]}
+    {"cmd": "example", "name": "nrel5mw"}                          -> {"bmi": path of the deck pyBModes ships}
+    {"cmd": "refined", "bmi": path, "elements": N}                  -> {"bmi": key, "ndofs": n, "warnings": [...]}
     {"cmd": "quit"}
+
+"refined" re-grids a shipped deck onto N equispaced elements with pyBModes' own
+`refine_deck_mesh` (what `RotatingBlade.refine_mesh` does); the key it returns names that deck in
+later "solve" requests.
 
 "One speed" is what pyBModes' own Campbell sweep does per rotor speed
 (pybmodes.campbell._sweep): set `rot_rpm` on the parsed deck and call
@@ -135,6 +141,36 @@ def load(bmi_path):
     return _LOADED[bmi_path]
 
 
+#: the decks pyBModes ships that the bench compares on: the NREL 5-MW land-based blade (BModes .bmi and
+#: its section file, Table 2-1 of Jonkman et al. 2009 without AdjBlMs)
+EXAMPLES = {"nrel5mw": "_examples/sample_inputs/reference_turbines/01_nrel5mw_land/01_nrel5mw_land_blade.bmi"}
+
+
+def example(name):
+    import pybmodes
+    path = Path(pybmodes.__file__).parent / EXAMPLES[name]
+    if not path.exists():
+        raise FileNotFoundError(f"pyBModes ships no {path}")
+    return str(path)
+
+
+def refined(bmi_path, elements):
+    """The deck at `bmi_path` on `elements` equispaced elements (pyBModes' refine_deck_mesh), parsed and
+    kept under a key of its own; (key, warnings pyBModes gave, e.g. a property step between nodes)."""
+    import warnings
+    from pybmodes.io.bmi import read_bmi
+    from pybmodes.io.sec_props import read_sec_props
+    from pybmodes.models._shared import refine_deck_mesh
+    key = f"{bmi_path}#{elements}el"
+    bmi = read_bmi(bmi_path)
+    sp = read_sec_props(bmi.resolve_sec_props_path())
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        refine_deck_mesh(bmi, sp, elements + 1)
+    _LOADED[key] = (bmi, sp)
+    return key, [str(w.message) for w in caught]
+
+
 def solve_once(bmi, sp, omega, modes):
     from pybmodes.models._pipeline import run_fem
     bmi.rot_rpm = omega * 30.0 / math.pi
@@ -201,6 +237,11 @@ def serve():
         if cmd == "deck":
             bmi = write_deck(req["dir"], req["blade"], req["elements"])
             ans = {"bmi": str(bmi), "ndofs": NESH * req["elements"]}
+        elif cmd == "example":
+            ans = {"bmi": example(req["name"])}
+        elif cmd == "refined":
+            key, caught = refined(req["bmi"], req["elements"])
+            ans = {"bmi": key, "ndofs": NESH * req["elements"], "warnings": caught}
         elif cmd == "solve":
             ans = solve(req["bmi"], req["omega"], req.get("modes", 8), req.get("repeats", 1), req.get("api", False))
         else:
