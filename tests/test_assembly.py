@@ -111,7 +111,8 @@ def test_the_frequencies_do_not_depend_on_the_insertion(monkeypatch):
     """The solid at ω0 with Coriolis, the study's whole path (Newton on the lagged LU, the shared
     factorisation, PEP): COO insertion and dolfinx's give the same frequencies to round-off and the
     equilibrium's tolerance (‖R‖ ≤ 1e-9 of the load: the two Newton paths end at states that differ
-    within it), measured 1.0e-12 relative at most."""
+    within it), measured 1.0e-12 relative at most on an Intel Xeon, 5.7e-12 on an AMD EPYC (OpenBLAS picks
+    other kernels, so the Newton paths round differently)."""
     from rotblade import study
     from rotblade.models import fem
 
@@ -122,4 +123,4 @@ def test_the_frequencies_do_not_depend_on_the_insertion(monkeypatch):
     coo = frequencies()
     monkeypatch.setattr(compat, "COO_MAX_ENTRIES", 0)
     dolfinx_insertion = frequencies()
-    np.testing.assert_allclose(coo, dolfinx_insertion, rtol=5e-12)
+    np.testing.assert_allclose(coo, dolfinx_insertion, rtol=2e-11)

@@ -25,10 +25,13 @@ def _by_model(rows):
     return out
 
 
-# s = Δω²/Ω² at 1e-3 against 2e-3 ω0, largest relative difference over the 6 modes, measured: solid3d
-# 8.9e-6, gebt 4.9e-5, ancf_continuum 1.9e-5, ancf_elastic_line 6.7e-5, ancf_elastic_line_hr 1.3e-5
-# (tolerance 2e-4 for these); ancf_plate 2.8e-3 (not analysed here; tolerance 3x)
-SOUTHWELL_RTOL = {"ancf_plate": 8.5e-3}
+# s = Δω²/Ω² at 1e-3 against 2e-3 ω0, largest relative difference over the 6 modes, measured on an Intel
+# Xeon: solid3d 8.9e-6, gebt 4.9e-5, ancf_continuum 1.9e-5, ancf_elastic_line 6.7e-5, ancf_elastic_line_hr
+# 1.3e-5, ancf_plate 2.8e-3; on an AMD EPYC (OpenBLAS's other kernels): 3.8e-6, 5.2e-5, 2.4e-5, 2.7e-4,
+# 1.3e-4, 1.9e-4.  Rounding: Δω² at 1e-3 ω0 is ~1e-8 of ω² for the upper modes, so ε-level differences in
+# the eigenvalues show ~1e5 times larger here; noise would be O(1).  Tolerance 2e-4 (gebt's largest ×3.8),
+# the elastic lines 6e-4 (×2.2), the plate 8.5e-3 (×3)
+SOUTHWELL_RTOL = {"ancf_plate": 8.5e-3, "ancf_elastic_line": 6e-4, "ancf_elastic_line_hr": 6e-4}
 
 
 @pytest.mark.parametrize("models", [pytest.param([hc.SOLID, hc.BEAMS[0], hc.BEAMS[2]], id="default"),
