@@ -590,7 +590,7 @@ def figure(doc, path, title="paper blade, one speed at ω0", at="ω0"):
               ("gebt", False): ("^--", "GEBT, Coriolis off")}
     for (kind, cor), (style, label) in styles.items():
         rs = [r for r in doc["rows"] if r["kind"] == kind and r["coriolis"] == cor and r.get("error_flap")
-              and not r.get("api") and "linear prestress" not in r["what"]]
+              and not r.get("api") and "linear prestress" not in r["what"] and "EA / 1e4" not in r["what"]]
         rs.sort(key=lambda r: r["cpu_ms_median"])
         if not rs:
             continue
@@ -605,6 +605,9 @@ def figure(doc, path, title="paper blade, one speed at ω0", at="ω0"):
         ax.loglog([r["cpu_ms_median"] for r in physics], [100 * r["error_flap"] for r in physics], "*-", ms=9,
                   label="GEBT, pyBModes' physics (linear prestress, no Coriolis)")
     for r in doc["rows"]:
+        if "EA / 1e4" in r["what"] and r.get("error_flap"):
+            ax.loglog([r["cpu_ms_median"]], [100 * r["error_flap"]], "x", ms=9, color="tab:red",
+                      label=r["what"].split(", ", 1)[1].replace("the deck's", "deck's"))
         if r["what"] == PYBMODES_PHYSICS and r.get("error_flap"):
             ax.loglog([r["cpu_ms_median"]], [100 * r["error_flap"]], "*", ms=10,
                       label="GEBT 2×p3, pyBModes' physics (linear prestress, no Coriolis)")
@@ -616,7 +619,7 @@ def figure(doc, path, title="paper blade, one speed at ω0", at="ω0"):
     ax.set_ylabel(f"worst error flap 1/2 at {at} vs own converged [%]")
     ax.set_title(title, fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="best")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
 
