@@ -61,6 +61,7 @@ def shear_stand_in(EA, EI_flap, EI_edge, length=None):
         return SHEAR_RIGID_FACTOR * EA
     return SHEAR_RIGID_FACTOR * min(EA, AXIAL_RIGID_FACTOR * max(EI_flap, EI_edge) / length ** 2)
 
+
 #: relative asymmetry |A − Aᵀ| / max|diag A| a matrix read from a file may have (printed digits)
 SYMMETRY_TOLERANCE = 1.0e-6
 

@@ -12,7 +12,7 @@ own modes).
 ElastoDyn is a flap/edge bending model: no extension, no torsion, no shear, no rotary inertia.
 Where the file has no value rotblade puts a stand-in (docs/sections.md, "ElastoDyn"): EA =
 RIGID_FACTOR × max(EI)/L² (rigid for bending frequencies), the shear stiffnesses
-models.sections.SHEAR_RIGID_FACTOR × EA, GJ = max(EI), and mass
+models.sections.shear_stand_in (SHEAR_RIGID_FACTOR × EA, at most that of the EA stand-in), GJ = max(EI), and mass
 moments of inertia m · EI/EA (a rigid, light section: its torsion modes far above the bending
 ones).  L, the blade length, is not in this file (it is TipRad − HubRad of the primary file): give
 it.  Damping and the modal tuners FlStTunr are ignored; AdjBlMs, AdjFlSt, AdjEdSt are applied.
