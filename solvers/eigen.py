@@ -228,7 +228,29 @@ def _solve_dense(K, M, G, nmodes, t0):
     modes = _sort([Mode(complex(l), sol.vectors[:, i], float(sol.backward_errors[i]))
                    for i, l in enumerate(sol.eigenvalues)])
     _check(modes, "dense")
+    _check_cancellation(modes, K, "dense")
     return ModeSet(modes, "dense", {"method": method}, 1, len(modes), time.perf_counter() - t0)
+
+
+def _check_cancellation(modes, K, solver):
+    """The dense path's conditioning check (CONDITION_LIMIT, as _check_condition's for SLEPc): a mode whose
+    stiffness xᴴKx is a cancellation of much larger terms, κ = |x|ᵀ|K||x| / |xᴴKx|, has its ω² moved by up to
+    ε κ by the rounding of K's entries — what a shear stand-in 1e8 times the bending stiffness did to a BModes
+    deck (docs/sections.md: ε κ = 1.2 for flap 1 at 64 × p4, the frequency 3.5 % off; with the capped stand-in
+    3.3e-6).  The backward error cannot see it: the pair is exact for the K that was assembled."""
+    A = np.abs(K)
+    eps = np.finfo(float).eps
+    for m in modes:
+        x = np.abs(m.vector)
+        k = abs(np.vdot(m.vector, K @ m.vector))
+        m.condition = float(eps * (x @ A @ x) / k) if k > 0 else float("inf")
+    bad = [m for m in modes if m.condition > CONDITION_LIMIT]
+    if bad:
+        worst = max(bad, key=lambda m: m.condition)
+        raise IllConditioned(
+            f"{solver}: the mode at {worst.frequency_rad_s:.6g} rad/s draws its stiffness from a cancellation in K "
+            f"(|x|ᵀ|K||x| / xᴴKx = {worst.condition / eps:.1e}): the rounding of K's entries alone moves its ω² "
+            f"by up to {worst.condition:.0e}, beyond {CONDITION_LIMIT:g}")
 
 
 def _check_condition(modes, K, M, solver):
