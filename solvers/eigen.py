@@ -78,7 +78,7 @@ class Mode:
     eigenvalue: complex
     vector: Optional[np.ndarray]  # owned part of the (complex) eigenvector; None once no longer needed
     backward_error: float
-    condition: float = 0.0      # ε‖K‖/(|λ|²‖M‖): estimated relative error of the eigenvector
+    condition: float = 0.0      # SLEPc: ε‖K‖/(|λ|²‖M‖), the eigenvector's estimated error; dense: ε|x|ᵀ|K||x|/|xᴴKx|
     number: int = 0             # 1, 2, … in ascending frequency at its speed
     label: str = ""             # the Family with the largest energy share (models/labels.py)
     label_share: float = 0.0

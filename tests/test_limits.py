@@ -86,13 +86,10 @@ def test_a_rigid_placeholder_EA_is_said_to_slow_the_nonlinear_equilibrium(tmp_pa
     from rotblade.models import sections as S
     from rotblade.readers import bmodes
     from rotblade.scene import blade_file_scene
-    blade = dict(width=0.33528, thickness=0.033528, density=2699.23, youngs_modulus=7.27777e10, poisson_ratio=0.3)
-    s = S.RectangularSection(**blade)
-    K = s.stiffness_matrix()
-    cols = dict(sec_loc=[0.0, 1.0], str_tw=0.0, tw_iner=0.0, mass_den=s.mass_per_length(),
-                flp_iner=blade["density"] * s.I_flap, edge_iner=blade["density"] * s.I_lag, flp_stff=K[4, 4],
-                edge_stff=K[5, 5], tor_stff=K[3, 3], axial_stff=factor * K[0, 0], cg_offst=0.0, sc_offst=0.0,
-                tc_offst=0.0)
+    s = S.RectangularSection(width=0.33528, thickness=0.033528, density=2699.23, youngs_modulus=7.27777e10,
+                             poisson_ratio=0.3)
+    cols = bmodes.rectangle_columns(s, shear=False)
+    cols["axial_stff"] *= factor
     bmodes.write(tmp_path / "b.bmi", cols, radius=8.178698, rot_rpm=258.0)
     raw = blade_file_scene(tmp_path / "b.bmi")
     raw["effects"] = {"equilibrium": equilibrium}

@@ -289,6 +289,20 @@ def _num(v):
     return f"{float(v):.17g}"
 
 
+def rectangle_columns(section, shear=True):
+    """The BModes columns of a uniform blade of homogeneous rectangular section (models.sections.
+    RectangularSection), two stations; with `shear` its own kGA as the shear columns (SHEAR_COLUMNS),
+    without them the sections are shear-rigid stand-ins when read."""
+    K = section.stiffness_matrix()
+    cols = {"sec_loc": [0.0, 1.0], "str_tw": 0.0, "tw_iner": 0.0, "mass_den": section.mass_per_length(),
+            "flp_iner": section.density * section.I_flap, "edge_iner": section.density * section.I_lag,
+            "flp_stff": K[4, 4], "edge_stff": K[5, 5], "tor_stff": K[3, 3], "axial_stff": K[0, 0],
+            "cg_offst": 0.0, "sc_offst": 0.0, "tc_offst": 0.0}
+    if shear:
+        cols.update(flp_shr_stff=K[2, 2], edge_shr_stff=K[1, 1])
+    return cols
+
+
 def write(bmi_path, columns, radius, hub_rad=0.0, rot_rpm=0.0, title="rotblade blade",
           sec_props_file=None, precone=0.0):
     """Write a blade .bmi (BModes v3 layout) and its section file from `columns` ({name: values},
