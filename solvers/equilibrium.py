@@ -55,6 +55,9 @@ REFRESH_ITERATIONS = 12
 #: the Newton's inner (Krylov) tolerance during a continuation in Ω², whatever the options say otherwise
 CONTINUATION_INNER_RTOL = 1e-10
 
+#: PETSC_ERR_MAT_LU_ZRPVT, a zero pivot in an LU: a singular tangent
+ZERO_PIVOT = 71
+
 #: ‖R‖ ≤ RELATIVE_TOLERANCE · ‖R(0)‖ defines convergence (override: -equilibrium_snes_atol is
 #: taken relative too, see EquilibriumSolver.relative_tolerance)
 RELATIVE_TOLERANCE = 1e-9
@@ -148,7 +151,15 @@ class EquilibriumSolver:
         self.snes.setTolerances(rtol=rtol, atol=self.relative_tolerance * scale, stol=stol, max_it=maxit)
         self.problem.x.copy(self.xs)
         self._solves = 0
-        self.snes.solve(None, self.xs)
+        try:
+            self.snes.solve(None, self.xs)
+        except PETSc.Error as e:
+            # a tangent that PETSc's own (dense) LU finds singular is an error there, where MUMPS reports a
+            # failed factorisation (DIVERGED_LINEAR_SOLVE): the same failed Newton for the continuation
+            if e.ierr != ZERO_PIVOT:
+                raise
+            self.xs.copy(self.problem.x)
+            return self.snes.getIterationNumber(), "DIVERGED_LINEAR_SOLVE", float("nan"), scale
         self.xs.copy(self.problem.x)
         reason = self.snes.getConvergedReason()
         fnorm = self.snes.getFunctionNorm()
@@ -194,7 +205,7 @@ class EquilibriumSolver:
             while not reached and len(steps) < max_steps:
                 last = w2 + step >= goal
                 target = omega if last else np.sqrt(w2 + step) * np.sign(omega)
-                self.problem.x.copy(x_good)
+                x_good.copy(self.problem.x)           # from the last equilibrium, not from a failed step's end
                 predict(self.problem, target, good)
                 its_c, reason, fnorm, scale = self._solve_at(target)
                 steps.append((float(target), reason, its_c))

@@ -12,7 +12,7 @@ import pytest
 
 from rotblade import hard_cases as hc
 from conftest import assert_mpi_equals_serial, run_cli
-from rotblade.examples import paper_scene, run_study, write_toml
+from rotblade.examples import OMEGA0, paper_scene, run_study, write_toml
 
 pytestmark = pytest.mark.hard
 ANCF80 = [dict(m, resolution=80) for m in hc.BEAMS[1:]]
@@ -210,8 +210,8 @@ def test_12_coned_blade_converges_in_bounded_newton_iterations(beta):
     """Precone β: the blade bends back towards the plane of rotation (a large-rotation equilibrium,
     tip 0.685 m at 5°, ω0).  GEBT and the plate converge at every speed up to 5 ω0 — from rest with
     the continuation in Ω², then from the predicted previous equilibrium — in at most 100 Newton
-    iterations at the first speed and 15 at each later one (measured: first speed 36 / 46 / 76 for
-    GEBT and 53 / 65 / 88 for the plate at 2.5° / 5° / 10°, later ones ≤ 7).  Up to 5° they agree on
+    iterations at the first speed and 15 at each later one (measured: first speed 36 / 45 / 67 for
+    GEBT and 58 / 57 / 86 for the plate at 2.5° / 5° / 10°, later ones ≤ 7).  Up to 5° they agree on
     flap 1 (ω0, 2 ω0, 5 ω0) within 0.2 % (measured ≤ 0.15 %, the largest at 5 ω0 where the strain is
     1.7 %); at 10° the plate's flap 1 at ω0 is 0.46 % below GEBT's — the root's bending boundary
     layer √(EI/T) is then as short as the blade is wide, beyond a beam (docs/hard-cases.md)."""
@@ -228,3 +228,67 @@ def test_12_coned_blade_converges_in_bounded_newton_iterations(beta):
                                    for s in run.speeds[2:]])
     if beta <= 5.0:
         assert np.abs(flap["plate"] / flap["gebt"] - 1).max() < 2e-3, flap
+
+
+def _coned_deck(tmp_path, axial_factor, rpm, resolution=8):
+    """GEBT on the paper blade written as a BModes deck (no shear columns: the shear stand-in) with precone
+    2.5° at `rpm`, its EA × `axial_factor`: (model, Ω)."""
+    from mpi4py import MPI
+    from rotblade import registry
+    from rotblade.models import sections as S
+    from rotblade.readers import bmodes
+    from rotblade.scene import blade_file_scene, parse
+    s = S.RectangularSection(width=0.33528, thickness=0.033528, density=2699.23, youngs_modulus=7.27777e10,
+                             poisson_ratio=0.3)
+    cols = bmodes.rectangle_columns(s, shear=False)
+    cols["axial_stff"] *= axial_factor
+    path = tmp_path / f"coned_{axial_factor:g}_{rpm:g}.bmi"
+    bmodes.write(path, cols, radius=8.178698, rot_rpm=rpm, precone=2.5)
+    raw = blade_file_scene(path)
+    raw["model"] = [{"name": "gebt", "type": "gebt", "resolution": resolution, "degree": 3}]
+    scene = parse(raw, path=str(path))
+    return registry.build(scene.models[0], scene, MPI.COMM_WORLD), scene.rotation.speeds[-1]
+
+
+def test_12c_the_continuation_restarts_from_the_last_equilibrium(tmp_path):
+    """The paper blade as a deck coned 2.5°, straight from rest to ω0 (Ω / ω_flap1 = 10): Newton from rest
+    overshoots and the continuation in Ω² takes over.  A step that failed used to leave its last iterate as
+    the next step's start, and Newton wandered off until its residual was NaN (an EquilibriumError after 48
+    iterations) or PETSc's LU of the tangent met a zero pivot (a PETSc.Error out of the equilibrium).  Now each step starts from the last equilibrium: measured 66 Newton
+    iterations in 13 steps, and the frequencies those of the sweep 0.5 ω0 → ω0 within 2.2e-9."""
+    from rotblade.study import modes_at, SpeedSolver
+    model, omega = _coned_deck(tmp_path, 1.0, 258.0)
+    solver = SpeedSolver(model, 4)
+    res = solver.solve(omega, None)
+    solver.close()
+    assert res.equilibrium["continuation_steps"] and res.equilibrium["iterations"] <= 100, res.equilibrium
+    swept, _ = _coned_deck(tmp_path, 1.0, 258.0)
+    ref = np.array([m.frequency_rad_s for m in modes_at(swept, [0.5 * omega, omega], 4)[-1]])
+    got = np.array([m.frequency_rad_s for m in res.modes])
+    assert np.abs(got / ref - 1).max() < 2e-8, (got, ref)
+
+
+def test_12d_a_singular_tangent_is_a_failed_newton_for_the_continuation(monkeypatch):
+    """PETSc's own dense LU (the beams') raises a zero pivot where MUMPS reports a failed factorisation: inside
+    the equilibrium both are a Newton that failed, and the continuation in Ω² goes on.  The tangent of the
+    first Newton made exactly singular: GEBT on the paper blade still reaches ω0, by continuation, at the
+    frequencies of the undisturbed solve (to 2e-8)."""
+    from rotblade.examples import paper_model
+    from rotblade.study import modes_at, SpeedSolver
+    model = paper_model("gebt", resolution=4, degree=3)
+    ref = np.array([m.frequency_rad_s for m in modes_at(paper_model("gebt", resolution=4, degree=3), OMEGA0, 4)])
+    calls, J = [], model.J
+
+    def singular_first(x, A):
+        J(x, A)
+        calls.append(1)
+        if len(calls) == 1:
+            A.zeroEntries()
+            A.assemble()
+    monkeypatch.setattr(model, "J", singular_first)
+    solver = SpeedSolver(model, 4)
+    res = solver.solve(OMEGA0, None)
+    solver.close()
+    assert res.equilibrium["continuation_steps"], res.equilibrium
+    got = np.array([m.frequency_rad_s for m in res.modes])
+    assert np.abs(got / ref - 1).max() < 2e-8, (got, ref)
