@@ -6,8 +6,10 @@ it), checks the converged reason and turns a failure into EquilibriumError.
 
 Tolerances are relative to the load scale ‖R(0; Ω)‖ (the residual of the
 undeformed body, i.e. the centrifugal load), never absolute, so the same blade in
-other consistent units converges identically.  When a direct solve from the
-initial guess fails, the speed is approached by continuation in Ω.
+other consistent units converges identically.  Divergence is a residual above 1e4
+times the first in two consecutive iterations, not one (EquilibriumSolver._converged:
+a stiff axis).  When a direct solve from the initial guess fails, the speed is
+approached by continuation in Ω.
 
 A `problem` (every model, models/interface.py) provides: create_vector(),
 create_matrix(), F(x, b), J(x, A), set_speed(omega), load_norm() (‖R(0)‖ at the
@@ -54,6 +56,10 @@ REFRESH_ITERATIONS = 12
 
 #: the Newton's inner (Krylov) tolerance during a continuation in Ω², whatever the options say otherwise
 CONTINUATION_INNER_RTOL = 1e-10
+
+#: PETSc's default divergence tolerance: ‖R‖ > DIVERGENCE_TOLERANCE ‖R₀‖ in two consecutive Newton iterations is
+#: divergence (EquilibriumSolver._converged); -equilibrium_snes_divergence_tolerance sets it, -1 turns it off
+DIVERGENCE_TOLERANCE = 1e4
 
 #: PETSC_ERR_MAT_LU_ZRPVT, a zero pivot in an LU: a singular tangent
 ZERO_PIVOT = 71
@@ -104,12 +110,49 @@ class EquilibriumSolver:
         self.snes.setJacobian(self._jacobian, self.A)
         with petsc_options(PREFIX, {**SNES_DEFAULTS, **problem.equilibrium_options}) as self.options:
             self.snes.setFromOptions()
+        self.divergence_tolerance = PETSc.Options().getReal(PREFIX + "snes_divergence_tolerance",
+                                                            DIVERGENCE_TOLERANCE)
+        self.snes.setConvergenceTest(self._converged)
         #: the Newton operator matrix-free, P (= self.A) a lagged factorisation (see the module's note)
         self.lagged = _true(self.options.get(PREFIX + "snes_mf_operator"))
         self.factored = False          # whether self.A holds an assembled tangent (of some state)
         self.refreshes = 0             # assemblies of P inside Newton (each one numeric factorisation)
         self._st_ksp = None
         self._exact = False            # refactor in every iteration (the continuation in Ω²)
+
+    def _converged(self, snes, its, norms):
+        """PETSc's default test (SNESConvergedDefault: ‖R‖ < atol, ≤ rtol ‖R₀‖, a step < stol ‖x‖, a non-finite
+        ‖R‖), with its divergence test, ‖R_k‖ > DIVERGENCE_TOLERANCE ‖R₀‖, asked of two consecutive
+        iterations instead of one.
+
+        Why: where one direction is much stiffer than the others, one Newton step can raise the residual
+        far above the load and the next bring it back.  On the NREL 5-MW deck (EA L²/EI = 3.8e9) the first
+        step from rest bends the blade without the axial retraction that goes with it: ‖R‖ grows 2.2e5-fold
+        (a tension of the stiff axis), which PETSc's test calls divergence; the next step, whose tangent
+        carries that tension, brings ‖R‖ to 42 ‖R₀‖, and Newton converges in 6 iterations, with steps that
+        contract throughout (3.7e5, 7.2e4, 4.9e4, 1.5e3, 4.0, 2e-5 at 10 × p3), where the continuation in
+        Ω² that the test started took 123 iterations in 34 steps.  A Newton that overshoots, as from rest
+        under a transverse load (a coned blade: docs/hard-cases.md), keeps its residual up for longer and
+        is stopped one iteration later than by PETSc's test."""
+        xnorm, ynorm, fnorm = norms
+        R = PETSc.SNES.ConvergedReason
+        if its == 0:
+            self._fnorm0, self._above = fnorm, False
+        if not np.isfinite(fnorm):
+            return R.DIVERGED_FNORM_NAN
+        rtol, atol, stol, _ = snes.getTolerances()
+        if fnorm < atol:
+            return R.CONVERGED_FNORM_ABS
+        if its == 0:
+            return R.ITERATING
+        if fnorm <= rtol * self._fnorm0:
+            return R.CONVERGED_FNORM_RELATIVE
+        if ynorm < stol * xnorm:
+            return R.CONVERGED_SNORM_RELATIVE
+        above, self._above = self._above, 0 < self.divergence_tolerance and fnorm > self.divergence_tolerance * self._fnorm0
+        if above and self._above:
+            return R.DIVERGED_DTOL
+        return R.ITERATING
 
     def _jacobian(self, snes, x, J, P):
         if not self.lagged:

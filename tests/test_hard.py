@@ -210,8 +210,8 @@ def test_12_coned_blade_converges_in_bounded_newton_iterations(beta):
     """Precone β: the blade bends back towards the plane of rotation (a large-rotation equilibrium,
     tip 0.685 m at 5°, ω0).  GEBT and the plate converge at every speed up to 5 ω0 — from rest with
     the continuation in Ω², then from the predicted previous equilibrium — in at most 100 Newton
-    iterations at the first speed and 15 at each later one (measured: first speed 36 / 45 / 67 for
-    GEBT and 58 / 57 / 86 for the plate at 2.5° / 5° / 10°, later ones ≤ 7).  Up to 5° they agree on
+    iterations at the first speed and 15 at each later one (measured: first speed 37 / 40 / 68 for
+    GEBT and 59 / 72 / 75 for the plate at 2.5° / 5° / 10°, later ones ≤ 7).  Up to 5° they agree on
     flap 1 (ω0, 2 ω0, 5 ω0) within 0.2 % (measured ≤ 0.15 %, the largest at 5 ω0 where the strain is
     1.7 %); at 10° the plate's flap 1 at ω0 is 0.46 % below GEBT's — the root's bending boundary
     layer √(EI/T) is then as short as the blade is wide, beyond a beam (docs/hard-cases.md)."""
@@ -248,6 +248,27 @@ def _coned_deck(tmp_path, axial_factor, rpm, resolution=8):
     raw["model"] = [{"name": "gebt", "type": "gebt", "resolution": resolution, "degree": 3}]
     scene = parse(raw, path=str(path))
     return registry.build(scene.models[0], scene, MPI.COMM_WORLD), scene.rotation.speeds[-1]
+
+
+@pytest.mark.parametrize("axial_factor", [1e4, 1e6])
+def test_12b_a_stiff_axis_converges_from_rest_without_continuation(tmp_path, axial_factor):
+    """EA × 1e4 and × 1e6 (EA L²/EI_edge = 7.1e7, 7.1e9; BModes' NREL 5-MW deck has 3.8e9), coned 2.5°, 8 rpm
+    (Ω / ω_flap1 = 0.32; the 5-MW's 12.1 rpm is 0.30): Newton's first step from rest bends the blade without
+    the axial retraction that goes with it and raises ‖R‖ some 1e10-fold, and the next step brings it back
+    (solvers.equilibrium.EquilibriumSolver._converged).  Measured 6 and 7 Newton iterations, no continuation;
+    with PETSc's own divergence test (one iteration above 1e4 ‖R₀‖) 223 and 193 iterations in 64 continuation
+    steps, the most it allows.  Flap 1 within 3e-6 of the real EA's: measured 3.9e-7 at × 1e4, which the
+    stretch the real EA allows (ε ≈ ρΩ²L²/2E = 9e-7) accounts for, and 1.7e-6 at × 1e6, where the
+    equilibrium's own round-off adds 1.3e-6 (the old continuation's equilibrium gave 1.0e-6)."""
+    from rotblade.study import modes_at, SpeedSolver
+    model, omega = _coned_deck(tmp_path, axial_factor, 8.0)
+    solver = SpeedSolver(model, 4)
+    res = solver.solve(omega, None)
+    solver.close()
+    assert res.equilibrium["iterations"] <= 8 and not res.equilibrium["continuation_steps"], res.equilibrium
+    real, _ = _coned_deck(tmp_path, 1.0, 8.0)
+    flap = modes_at(real, omega, 4)[0].frequency_rad_s
+    assert abs(res.modes[0].frequency_rad_s / flap - 1) < 3e-6, (res.modes[0].frequency_rad_s, flap)
 
 
 def test_12c_the_continuation_restarts_from_the_last_equilibrium(tmp_path):
