@@ -260,8 +260,8 @@ def _petsc_types_ok(petsc_args):
     where = lambda name: "" if name in given else " (from PETSC_OPTIONS or a PETSc options file)"  # noqa: E731
     for name, value, what, allowed in bad if _rank0() else ():
         _error(f"PETSc option -{name} {value}{where(name)}: not a {what}; one of {', '.join(allowed)}")
-    for name, value in not_numbers if _rank0() else ():
-        _error(f"PETSc option -{name} {value}{where(name)}: not a real number (the eigen solver's target)")
+    for name, value, what in not_numbers if _rank0() else ():
+        _error(f"PETSc option -{name} {value}{where(name)}: not {what}")
     for name, value, target in conflicts if _rank0() else ():
         _error(f"PETSc option -{name} {value}{where(name)}: needs a symmetric matrix, and with -pep_target "
                f"{target} the shift-and-invert factors P(σ) = K + σG + σ²M, which the Coriolis matrix makes "

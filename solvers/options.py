@@ -119,22 +119,33 @@ def invalid_types(names):
     return out
 
 
-#: option-name endings whose value must be a (real) number: the eigen solvers' targets
-_NUMBER_ENDINGS = ("eps_target", "pep_target")
+#: option-name endings whose value must be a number, and what it is: the eigen solvers' targets, the
+#: tolerances and the counts of the solvers rotblade configures
+_NUMBER_ENDINGS = ((("eps_target", "pep_target"), "a real number (the eigen solver's target)", False),
+                   (("_rtol", "_atol", "_stol", "_tol", "_divergence_tolerance"), "a real number (a tolerance)", False),
+                   (("_max_it", "_max_funcs", "_nev", "_ncv", "_mpd", "_restart"), "an integer (a count)", True))
+
+def _is_number(text, integer):
+    """A number as Python reads it; not PETSc's words for a default ("default", "decide"), which its SNES
+    takes for an iteration count and then stops without a converged reason (error 77, PETSc 3.18)."""
+    try:
+        value = float(text)
+    except (TypeError, ValueError):
+        return False
+    return not integer or value == int(value)
 
 
 def invalid_numbers(names):
-    """(option, value) for each of the option names (PETSc.Options().getAll() keys) that takes a real number
-    (_NUMBER_ENDINGS) and was given something else (-pep_target abc): refused before anything is computed,
-    where SLEPc would fail only once the solver is set up, at every speed."""
+    """(option, value, what it must be) for each of the option names (PETSc.Options().getAll() keys) that takes
+    a number (_NUMBER_ENDINGS) and was given something else (-pep_target abc, -equilibrium_snes_atol 1e-x):
+    refused before anything is computed, where PETSc would fail only once the solver is set up, at every speed."""
     given = PETSc.Options().getAll()
     out = []
     for name in names:
-        if name.endswith(_NUMBER_ENDINGS):
-            try:
-                float(given.get(name))
-            except (TypeError, ValueError):
-                out.append((name, given.get(name)))
+        for endings, what, integer in _NUMBER_ENDINGS:
+            if name.endswith(endings) and not _is_number(given.get(name), integer):
+                out.append((name, given.get(name), what))
+                break
     return out
 
 

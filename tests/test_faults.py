@@ -117,6 +117,13 @@ FAULT_CASES = [
     ("petsc-option-target-not-a-number", {"scene": {"model": GEBT + SOLID}, "args": ["-pep_target", "abc"]}, 2,
      "a target that is not a number: refused up front, not a PETSc error at every speed of the solid",
      "PETSc option -pep_target abc: not a real number"),
+    ("petsc-option-tolerance-not-a-number", {"args": ["-equilibrium_snes_divergence_tolerance", "abc"]}, 2,
+     "a tolerance that is not a number: refused up front, where PETSc failed at every speed (exit 1)",
+     "PETSc option -equilibrium_snes_divergence_tolerance abc: not a real number (a tolerance)"),
+    ("petsc-option-count-not-an-integer", {"env": {"PETSC_OPTIONS": "-equilibrium_snes_max_it default"}}, 2,
+     "PETSc's word for a default as an iteration count, in PETSC_OPTIONS: refused up front, where the SNES took "
+     "it and stopped without a converged reason at every speed (PETSc error 77)",
+     "PETSc option -equilibrium_snes_max_it default (from PETSC_OPTIONS or a PETSc options file): not an integer"),
     ("petsc-option-cg-nonzero-shift-environment", {"scene": {"model": GEBT + SOLID},
                                                    "env": {"PETSC_OPTIONS": "-pep_target 5 -st_ksp_type cg"}}, 2,
      "CG asked for the same non-symmetric solve, in the PETSC_OPTIONS variable", "PETSc option -st_ksp_type cg "
