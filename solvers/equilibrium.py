@@ -30,6 +30,7 @@ KSP on the same PC: when K — P reassembled at the converged state — is facto
 numeric factorisation serves the shift-and-invert of this speed and the Newton of the next.
 """
 from dataclasses import dataclass, field
+import math
 import time
 
 import numpy as np
@@ -137,10 +138,10 @@ class EquilibriumSolver:
         xnorm, ynorm, fnorm = norms
         R = PETSc.SNES.ConvergedReason
         if its == 0:
-            self._fnorm0, self._above = fnorm, False
-        if not np.isfinite(fnorm):
+            self._fnorm0, self._above, self._tolerances = fnorm, False, snes.getTolerances()[:3]
+        if not math.isfinite(fnorm):
             return R.DIVERGED_FNORM_NAN
-        rtol, atol, stol, _ = snes.getTolerances()
+        rtol, atol, stol = self._tolerances
         if fnorm < atol:
             return R.CONVERGED_FNORM_ABS
         if its == 0:
