@@ -391,7 +391,7 @@ def measure_nrel5mw(repeats=21, warmup=2, log=print):
             if i.kind == "gebt" and i.reference[0] != "gebt":
                 i.name = f"GEBT {i.elements} × p{i.degree}, pyBModes' physics (linear prestress, no Coriolis)"
         # the same deck with EA / 1e4 (EA L²/EI 3.8e5 instead of 3.8e9): what the rigid placeholder costs the
-        # nonlinear equilibrium (rotblade.limits._gebt_inextensible); errors against the deck's own reference
+        # nonlinear equilibrium; errors against the deck's own reference
         with tempfile.TemporaryDirectory(prefix="rotblade-peers-") as d:
             softer = deck_with(deck, Path(d) / "ea_over_1e4.bmi", axial_stff=1e-4)
             item = GEBTItem(*GEBT_5MW[1], True, deck=softer, omega=OMEGA_5MW)
@@ -567,15 +567,16 @@ def page_nrel5mw(d, version):
     soft = next((r for r in rows if "EA / 1e4" in r["what"]), None)
     hard = next((r for r in rows if soft and r["kind"] == "gebt" and r["ndofs"] == soft["ndofs"]
                  and r["coriolis"] and r is not soft), None)
-    text += ("With its full physics GEBT first solves the nonlinear equilibrium from rest, and on this deck that "
-             "is slow: its EA is a placeholder for an inextensible blade (1.8e16 N, EA L²/EI = 3.8e9, where real "
-             "blades have 1e3–1e4), and Newton's first step from rest is refused, so the continuation in Ω² takes "
-             "the steps of the last column.  ")
+    text += ("With its full physics GEBT first solves the nonlinear equilibrium from rest.  The deck's EA is a "
+             "placeholder for an inextensible blade (1.8e16 N, EA L²/EI = 3.8e9, where real blades have 1e3–1e4): "
+             "Newton's first step from rest raises the residual some 2e5-fold, the next brings it back, and "
+             "Newton's divergence test waits for a second iteration above 1e4 times the load before it calls "
+             "that divergence (docs/physics.md; PETSc's own test called it so at once, and the continuation in "
+             "Ω² it started took 116–158 iterations in 32–44 steps).  ")
     if soft and hard:
         text += (f"The same deck with EA / 1e4: {soft['newton_iterations']} Newton iterations "
                  f"({soft['continuation_steps']} continuation steps) and {soft['cpu_ms_median']:.1f} CPU ms, against "
-                 f"{hard['newton_iterations']} ({hard['continuation_steps']}) and {hard['cpu_ms_median']:.1f} ms "
-                 "(rotblade says so in a warning, rotblade/limits.py).  ")
+                 f"{hard['newton_iterations']} ({hard['continuation_steps']}) and {hard['cpu_ms_median']:.1f} ms.  ")
     text += ("In a sweep the predictor starts each speed from the last one's equilibrium.  (Before the shear "
              "stand-in was capped, docs/sections.md, this deck also lost its frequencies to round-off at 64 "
              "elements.)  Figure: `peers_nrel5mw.png`.")

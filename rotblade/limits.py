@@ -10,8 +10,6 @@ The figures quoted are measured by the tests and bench named in each message.
 """
 import math
 
-import numpy as np
-
 
 def _locked_modulus_excess(nu):
     """√(E_locked/E) − 1 of a section whose transverse strains are held: frequencies scale with it."""
@@ -77,30 +75,6 @@ def _gebt(spec, scene):
                 "\"svk\" law has the solid's")
 
 
-#: EA L²/EI of a section table above which the axial stiffness is a placeholder for "inextensible" (real
-#: blades: 10³–10⁴; ElastoDyn's stand-in 10⁴, models.sections.AXIAL_RIGID_FACTOR)
-INEXTENSIBLE = 1.0e7
-
-
-def _gebt_inextensible(spec, scene):
-    """A section table whose EA is a rigid placeholder makes the nonlinear equilibrium slow, not wrong."""
-    table = scene.blade.sections
-    if table is None or scene.effects.equilibrium != "nonlinear" or not any(scene.rotation.speeds):
-        return None
-    K = np.asarray(table.stiffness)
-    bending = np.linalg.eigvalsh(K[:, 4:, 4:])[:, -1]                 # the larger EI of each station
-    ratio = K[:, 0, 0] * scene.blade.length ** 2 / bending
-    i = int(np.argmax(ratio))
-    if ratio[i] <= INEXTENSIBLE:
-        return None
-    return (f"[{spec.name}] gebt on sections whose EA L²/EI reaches {ratio[i]:.1e} (η = {table.eta[i]:.3g}; real "
-            "blades have 1e3–1e4): an axial stiffness that stands for \"inextensible\" couples stretch and bending "
-            "so stiffly that the nonlinear equilibrium from rest needs a continuation in Ω² — BModes' NREL 5-MW "
-            "deck (3.8e9), 10 × p3 at 12.1 rpm: 123 Newton iterations in 34 steps, against 6 with EA / 1e4, the "
-            "frequencies within 1e-4 of each other (bench/peers.py); give the blade's own EA, or [effects] "
-            "equilibrium = \"linear_prestress\" (BModes' physics) for one linear solve a speed")
-
-
 #: the computed equilibrium strain (Model.max_strain, models/strain.py) beyond which GEBT and the 3D
 #: solid part by more than 0.5 % (lag 1 of the paper blade, ν = 0, bench/high_speed.py: −0.43 % at
 #: 0.199, −0.56 % at 0.270; interpolated, 0.5 % at 0.237)
@@ -132,7 +106,7 @@ _CHECKS = {
     "ancf_plate": (_ancf_root, _ancf_plate),
     "solid3d": (_solid,),
     "plate": (_plate,),
-    "gebt": (_gebt, _gebt_inextensible),
+    "gebt": (_gebt,),
 }
 
 

@@ -76,22 +76,3 @@ def test_ill_conditioning_advice_fits_the_mesh(through, advice):
                                model=[{"name": "s", "type": "solid3d", "degree": 2, "resolution": [10, 1, through]}]))
     (failure,) = st.failures
     assert "ill-conditioned" in failure.error and advice in failure.error, failure.error
-
-
-@pytest.mark.parametrize("factor, equilibrium, warned", [(1e4, "nonlinear", True), (1.0, "nonlinear", False),
-                                                          (1e4, "linear_prestress", False)])
-def test_a_rigid_placeholder_EA_is_said_to_slow_the_nonlinear_equilibrium(tmp_path, factor, equilibrium, warned):
-    """limits._gebt_inextensible: sections with EA L²/EI above 1e7 (the paper blade as a BModes deck, EA × 1e4:
-    EA L²/EI_edge = 7.1e7) under the nonlinear equilibrium; not the real EA (7.1e3), not the linear prestress."""
-    from rotblade.models import sections as S
-    from rotblade.readers import bmodes
-    from rotblade.scene import blade_file_scene
-    s = S.RectangularSection(width=0.33528, thickness=0.033528, density=2699.23, youngs_modulus=7.27777e10,
-                             poisson_ratio=0.3)
-    cols = bmodes.rectangle_columns(s, shear=False)
-    cols["axial_stff"] *= factor
-    bmodes.write(tmp_path / "b.bmi", cols, radius=8.178698, rot_rpm=258.0)
-    raw = blade_file_scene(tmp_path / "b.bmi")
-    raw["effects"] = {"equilibrium": equilibrium}
-    found = regime_warnings(parse(raw, path=str(tmp_path / "b.bmi")))
-    assert (len(found) == 1 and "EA L²/EI reaches 7.1e+07" in found[0]) if warned else found == [], found
