@@ -44,7 +44,10 @@ SNES_DEFAULTS = frozen({
     "snes_type": "newtonls",
     "snes_linesearch_type": "basic",  # full Newton steps: damped ones (l2, bt) crawl on a blade under a transverse centrifugal load
     "snes_rtol": 0.0,          # the test is on the load scale (atol below), not on the initial guess
-    "snes_stol": 1e-10,        # converged when the Newton correction is 1e-10 of the displacement
+    # converged when the Newton correction is 1e-8 of the displacement: the quadratic error after it is ~1e-16,
+    # and a residual at its round-off floor above the load test (a coned blade at a low speed: ~2.5e-9 of the
+    # load, steps of 3e-10 of x) is not mistaken for a Newton that fails, as with 1e-10
+    "snes_stol": 1e-8,
     "snes_max_it": 25,
     "ksp_type": "preonly",
     "pc_type": "lu",

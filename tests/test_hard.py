@@ -313,3 +313,30 @@ def test_12d_a_singular_tangent_is_a_failed_newton_for_the_continuation(monkeypa
     assert res.equilibrium["continuation_steps"], res.equilibrium
     got = np.array([m.frequency_rad_s for m in res.modes])
     assert np.abs(got / ref - 1).max() < 2e-8, (got, ref)
+
+
+def test_12e_newton_at_the_round_off_floor_of_its_residual_has_converged():
+    """The ANCF plate (20 elements) coned 10°, from rest to 0.1 ω0: the centrifugal load (‖R(0)‖ = 5e-3) is
+    small against the internal forces of the bent blade, and the residual stalls at ~1e-11 (2.5e-9 of the
+    load, above the 1e-9 test) with Newton steps of 3e-10 of the displacement: round-off.  The step test
+    (snes_stol 1e-8: after such a step the quadratic error is ~1e-16) takes it as converged — measured 15
+    iterations, no continuation — where with 1e-10 every continuation step stalled so until 64 steps and
+    738 iterations gave up.  The frequencies those of the sweep 0.025, 0.05, 0.075, 0.1 ω0 within 3.4e-9."""
+    from mpi4py import MPI
+    from rotblade import registry
+    from rotblade.scene import parse
+    from rotblade.study import modes_at, SpeedSolver
+    b = np.radians(10.0)
+
+    def model():
+        scene = parse(paper_scene(blade={"span_direction": [float(np.cos(b)), 0.0, float(np.sin(b))]},
+                                  model=[{"name": "ancf_plate", "type": "ancf_plate", "resolution": 20}],
+                                  effects={"poisson": False}, output={"modes": 4}))
+        return registry.build(scene.models[0], scene, MPI.COMM_WORLD)
+    solver = SpeedSolver(model(), 4)
+    res = solver.solve(0.1 * OMEGA0, None)
+    solver.close()
+    assert res.equilibrium["iterations"] <= 30 and not res.equilibrium["continuation_steps"], res.equilibrium
+    ref = np.array([m.frequency_rad_s for m in modes_at(model(), [f * OMEGA0 for f in (0.025, 0.05, 0.075, 0.1)], 4)[-1]])
+    got = np.array([m.frequency_rad_s for m in res.modes])
+    assert np.abs(got / ref - 1).max() < 2e-8, (got, ref)
