@@ -563,11 +563,19 @@ def page_nrel5mw(d, version):
     if g:
         text += (f"GEBT with the same physics is as accurate or better with {g['what'].split(',')[0]} "
                  f"({pct(g['error_flap'])} %) in {g['cpu_ms_median']:.2f} CPU ms: "
-                 f"{pb['cpu_ms_median'] / g['cpu_ms_median']:.1f} × less time.  ")
+                 f"{pb['cpu_ratio_median'] / g['cpu_ratio_median']:.1f} × less time (the medians of the rounds' "
+                 "ratios to the reference: the machine's speed drifts within a run).  ")
+    full = [r for r in rows if r["kind"] == "gebt" and r["coriolis"] and "EA / 1e4" not in r["what"]
+            and r["error_flap"] <= pb["error_flap"]]
+    f = min(full, key=lambda r: r["cpu_ms_median"]) if full else None
+    if f:
+        text += (f"With its full physics (the nonlinear equilibrium from rest, Coriolis) GEBT is as accurate or "
+                 f"better with {f['what'].split(',')[0]} ({pct(f['error_flap'])} %) in {f['cpu_ms_median']:.1f} CPU "
+                 f"ms: {f['cpu_ratio_median'] / pb['cpu_ratio_median']:.2f} × pyBModes' time.  ")
     soft = next((r for r in rows if "EA / 1e4" in r["what"]), None)
     hard = next((r for r in rows if soft and r["kind"] == "gebt" and r["ndofs"] == soft["ndofs"]
                  and r["coriolis"] and r is not soft), None)
-    text += ("With its full physics GEBT first solves the nonlinear equilibrium from rest.  The deck's EA is a "
+    text += ("The nonlinear equilibrium is solved from rest.  The deck's EA is a "
              "placeholder for an inextensible blade (1.8e16 N, EA L²/EI = 3.8e9, where real blades have 1e3–1e4): "
              "Newton's first step from rest raises the residual some 2e5-fold, the next brings it back, and "
              "Newton's divergence test waits for a second iteration above 1e4 times the load before it calls "
