@@ -211,7 +211,7 @@ def test_12_coned_blade_converges_in_bounded_newton_iterations(beta):
     tip 0.685 m at 5°, ω0).  GEBT and the plate converge at every speed up to 5 ω0 — from rest with
     the continuation in Ω², then from the predicted previous equilibrium — in at most 100 Newton
     iterations at the first speed and 15 at each later one (measured: first speed 37 / 40 / 68 for
-    GEBT and 59 / 72 / 75 for the plate at 2.5° / 5° / 10°, later ones ≤ 7).  Up to 5° they agree on
+    GEBT and 59 / 63 / 75 for the plate at 2.5° / 5° / 10°, later ones ≤ 7).  Up to 5° they agree on
     flap 1 (ω0, 2 ω0, 5 ω0) within 0.2 % (measured ≤ 0.15 %, the largest at 5 ω0 where the strain is
     1.7 %); at 10° the plate's flap 1 at ω0 is 0.46 % below GEBT's — the root's bending boundary
     layer √(EI/T) is then as short as the blade is wide, beyond a beam (docs/hard-cases.md)."""
@@ -255,11 +255,12 @@ def test_12b_a_stiff_axis_converges_from_rest_without_continuation(tmp_path, axi
     """EA × 1e4 and × 1e6 (EA L²/EI_edge = 7.1e7, 7.1e9; BModes' NREL 5-MW deck has 3.8e9), coned 2.5°, 8 rpm
     (Ω / ω_flap1 = 0.32; the 5-MW's 12.1 rpm is 0.30): Newton's first step from rest bends the blade without
     the axial retraction that goes with it and raises ‖R‖ some 1e10-fold, and the next step brings it back
-    (solvers.equilibrium.EquilibriumSolver._converged).  Measured 6 and 7 Newton iterations, no continuation;
-    with PETSc's own divergence test (one iteration above 1e4 ‖R₀‖) 223 and 193 iterations in 64 continuation
-    steps, the most it allows.  Flap 1 within 3e-6 of the real EA's: measured 3.9e-7 at × 1e4, which the
-    stretch the real EA allows (ε ≈ ρΩ²L²/2E = 9e-7) accounts for, and 1.7e-6 at × 1e6, where the
-    equilibrium's own round-off adds 1.3e-6 (the old continuation's equilibrium gave 1.0e-6)."""
+    (solvers.equilibrium.EquilibriumSolver._converged).  Measured 6 Newton iterations, no continuation; with
+    PETSc's own divergence test (one iteration above 1e4 ‖R₀‖) 223 and 193 iterations in 64 continuation
+    steps, the most it allows.  Flap 1 is the real EA's within the two modes' own round-off bounds on ω²
+    (solvers.eigen._check_cancellation: 5.3e-6 for the real EA, 7.4e-6 and 1.3e-5 for these): measured
+    3.9e-7 (the stretch the real EA allows, ε ≈ ρΩ²L²/2E = 9e-7, is of that size) and 2.2e-6; the
+    direct solve and a sweep to the same speed part by 1.4e-7 and 5.8e-7 themselves."""
     from rotblade.study import modes_at, SpeedSolver
     model, omega = _coned_deck(tmp_path, axial_factor, 8.0)
     solver = SpeedSolver(model, 4)
@@ -267,16 +268,19 @@ def test_12b_a_stiff_axis_converges_from_rest_without_continuation(tmp_path, axi
     solver.close()
     assert res.equilibrium["iterations"] <= 8 and not res.equilibrium["continuation_steps"], res.equilibrium
     real, _ = _coned_deck(tmp_path, 1.0, 8.0)
-    flap = modes_at(real, omega, 4)[0].frequency_rad_s
-    assert abs(res.modes[0].frequency_rad_s / flap - 1) < 3e-6, (res.modes[0].frequency_rad_s, flap)
+    flap, stiff = modes_at(real, omega, 4)[0], res.modes[0]
+    assert abs(stiff.frequency_rad_s / flap.frequency_rad_s - 1) <= flap.condition + stiff.condition, (
+        stiff.frequency_rad_s, flap.frequency_rad_s, flap.condition, stiff.condition)
 
 
 def test_12c_the_continuation_restarts_from_the_last_equilibrium(tmp_path):
     """The paper blade as a deck coned 2.5°, straight from rest to ω0 (Ω / ω_flap1 = 10): Newton from rest
     overshoots and the continuation in Ω² takes over.  A step that failed used to leave its last iterate as
     the next step's start, and Newton wandered off until its residual was NaN (an EquilibriumError after 48
-    iterations) or PETSc's LU of the tangent met a zero pivot (a PETSc.Error out of the equilibrium).  Now each step starts from the last equilibrium: measured 66 Newton
-    iterations in 13 steps, and the frequencies those of the sweep 0.5 ω0 → ω0 within 2.2e-9."""
+    iterations) or PETSc's LU of the tangent met a zero pivot (a PETSc.Error out of the equilibrium).  Now
+    each step starts from the last equilibrium: measured 61 Newton iterations in 13 steps, and the
+    frequencies those of the sweep 0.5 ω0 → ω0 within 1.7e-9 (two equilibria within the solver's
+    tolerance)."""
     from rotblade.study import modes_at, SpeedSolver
     model, omega = _coned_deck(tmp_path, 1.0, 258.0)
     solver = SpeedSolver(model, 4)
@@ -286,14 +290,14 @@ def test_12c_the_continuation_restarts_from_the_last_equilibrium(tmp_path):
     swept, _ = _coned_deck(tmp_path, 1.0, 258.0)
     ref = np.array([m.frequency_rad_s for m in modes_at(swept, [0.5 * omega, omega], 4)[-1]])
     got = np.array([m.frequency_rad_s for m in res.modes])
-    assert np.abs(got / ref - 1).max() < 2e-8, (got, ref)
+    assert np.abs(got / ref - 1).max() < 1e-8, (got, ref)
 
 
 def test_12d_a_singular_tangent_is_a_failed_newton_for_the_continuation(monkeypatch):
     """PETSc's own dense LU (the beams') raises a zero pivot where MUMPS reports a failed factorisation: inside
     the equilibrium both are a Newton that failed, and the continuation in Ω² goes on.  The tangent of the
-    first Newton made exactly singular: GEBT on the paper blade still reaches ω0, by continuation, at the
-    frequencies of the undisturbed solve (to 2e-8)."""
+    first Newton made exactly singular: GEBT on the paper blade still reaches ω0, by continuation (measured 6
+    iterations in 5 steps), at the frequencies of the undisturbed solve (measured 1.3e-12)."""
     from rotblade.examples import paper_model
     from rotblade.study import modes_at, SpeedSolver
     model = paper_model("gebt", resolution=4, degree=3)
@@ -312,7 +316,7 @@ def test_12d_a_singular_tangent_is_a_failed_newton_for_the_continuation(monkeypa
     solver.close()
     assert res.equilibrium["continuation_steps"], res.equilibrium
     got = np.array([m.frequency_rad_s for m in res.modes])
-    assert np.abs(got / ref - 1).max() < 2e-8, (got, ref)
+    assert np.abs(got / ref - 1).max() < 1e-10, (got, ref)
 
 
 def test_12e_newton_at_the_round_off_floor_of_its_residual_has_converged():
@@ -321,7 +325,8 @@ def test_12e_newton_at_the_round_off_floor_of_its_residual_has_converged():
     load, above the 1e-9 test) with Newton steps of 3e-10 of the displacement: round-off.  The step test
     (snes_stol 1e-8: after such a step the quadratic error is ~1e-16) takes it as converged — measured 15
     iterations, no continuation — where with 1e-10 every continuation step stalled so until 64 steps and
-    738 iterations gave up.  The frequencies those of the sweep 0.025, 0.05, 0.075, 0.1 ω0 within 3.4e-9."""
+    738 iterations gave up.  The frequencies those of the sweep 0.025, 0.05, 0.075, 0.1 ω0 within 3.4e-9
+    (two equilibria within the solver's tolerance)."""
     from mpi4py import MPI
     from rotblade import registry
     from rotblade.scene import parse
@@ -339,4 +344,4 @@ def test_12e_newton_at_the_round_off_floor_of_its_residual_has_converged():
     assert res.equilibrium["iterations"] <= 30 and not res.equilibrium["continuation_steps"], res.equilibrium
     ref = np.array([m.frequency_rad_s for m in modes_at(model(), [f * OMEGA0 for f in (0.025, 0.05, 0.075, 0.1)], 4)[-1]])
     got = np.array([m.frequency_rad_s for m in res.modes])
-    assert np.abs(got / ref - 1).max() < 2e-8, (got, ref)
+    assert np.abs(got / ref - 1).max() < 1e-8, (got, ref)
