@@ -22,5 +22,17 @@ def singleton_transport(environ):
     return {"OMPI_MCA_pml": "ob1"}
 
 
-if "mpi4py.MPI" not in _sys.modules:       # MPI not started yet: the settings still apply
-    _os.environ.update(singleton_transport(_os.environ))
+#: what this process set of singleton_transport's settings (none where MPI had already started)
+SINGLETON_SETTINGS = singleton_transport(_os.environ) if "mpi4py.MPI" not in _sys.modules else {}
+_os.environ.update(SINGLETON_SETTINGS)
+
+
+def child_environment(environ=None, settings=None):
+    """`environ` (os.environ) without the `settings` (SINGLETON_SETTINGS) this process made for itself as a
+    singleton: a process it starts — mpirun above all, whose ranks are no singletons — chooses its own
+    transport, as from a shell."""
+    environ = dict(_os.environ if environ is None else environ)
+    for key, value in (SINGLETON_SETTINGS if settings is None else settings).items():
+        if environ.get(key) == value:
+            del environ[key]
+    return environ

@@ -6,7 +6,6 @@ one in-process; `paper_model(type, **overrides)` is a beam model as the paper se
 """
 import copy
 import json
-import os
 import shutil
 import subprocess
 import sys
@@ -122,8 +121,10 @@ def rotblade_command():
 
 
 def mpi_env():
-    """The environment with Open MPI allowed to run as root and to oversubscribe the cores."""
-    env = dict(os.environ)
+    """The environment (less rotblade's own singleton settings, rotblade.child_environment) with Open MPI
+    allowed to run as root and to oversubscribe the cores."""
+    from rotblade import child_environment
+    env = child_environment()
     env.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
                OMPI_MCA_rmaps_base_oversubscribe="1")
     return env

@@ -170,3 +170,16 @@ def test_a_singleton_names_open_mpis_ob1_layer_and_a_launched_run_keeps_its_own(
     for var in LAUNCHER_VARIABLES:
         assert singleton_transport({var: "0"}) == {}
     assert singleton_transport({"OMPI_MCA_pml": "ucx"}) == {}
+
+
+def test_a_child_process_chooses_its_own_transport():
+    """What rotblade set for itself as a singleton is not inherited by what it starts (mpirun's ranks are no
+    singletons; on a cluster they would run on ob1): rotblade.child_environment drops it, and keeps a layer
+    the user named."""
+    from rotblade import SINGLETON_SETTINGS, child_environment
+    from rotblade.examples import mpi_env
+    own = {"OMPI_MCA_pml": "ob1"}
+    assert child_environment({"OMPI_MCA_pml": "ob1", "HOME": "/root"}, own) == {"HOME": "/root"}
+    assert child_environment({"OMPI_MCA_pml": "ucx"}, own) == {"OMPI_MCA_pml": "ucx"}
+    if SINGLETON_SETTINGS:                      # this test process is a singleton (not under a launcher)
+        assert "OMPI_MCA_pml" not in mpi_env()
