@@ -214,10 +214,13 @@ def modes_at(model, speeds, nmodes=12):
 
 class Study:
     """Models × speeds of a scene.  `previous` (rotblade.report.read_previous(...).speeds) holds speeds already
-    solved for this very scene: they are taken as they are and the sweep continues with the others."""
+    solved for this very scene: they are taken as they are and the sweep continues with the others.
+    `branches=False` leaves the runs' Campbell branches empty (rotblade tables: its cells need the labels only)."""
 
-    def __init__(self, scene, comm, on_progress=None, on_speed_done=None, previous=None, mode_writer=None):
+    def __init__(self, scene, comm, on_progress=None, on_speed_done=None, previous=None, mode_writer=None,
+                 branches=True):
         self.scene, self.comm = scene, comm
+        self.branches = branches          # follow the modes across the speeds (solvers.sweep.track)
         self.mode_writer = mode_writer    # called (model, name, speed index, omega, modes)
         self.on_progress = on_progress or (lambda **kw: None)
         self.on_speed_done = on_speed_done or (lambda study: None)
@@ -285,9 +288,10 @@ class Study:
                 self.on_speed_done(self)
             if solver:
                 solver.close()
-            run.branches = track([None if s.error else ([m.signature for m in s.modes],
-                                                         [m.energy_shares for m in s.modes])
-                                  for s in run.speeds])
+            if self.branches:
+                run.branches = track([None if s.error else ([m.signature for m in s.modes],
+                                                             [m.energy_shares for m in s.modes])
+                                      for s in run.speeds])
             self.on_speed_done(self)
         return self
 

@@ -29,7 +29,7 @@ def run_scenes(comm, timings=None):
     """The runs of every model of the tables' scenes (rotblade.study.ModelRun)."""
     runs = []
     for path in scene_paths():
-        study = Study(load(path), comm).run()
+        study = Study(load(path), comm, branches=False).run()     # the cells need labels, not branches
         if study.failures:
             f = study.failures[0]
             raise TablesError(f"{path.name}: {f.model} at Ω = {f.omega:.6g} rad/s failed: {f.error}")

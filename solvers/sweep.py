@@ -16,7 +16,6 @@ mean kinetic-energy share along it.
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 
 CONTINUE = 0.5
 WARN = 0.9
@@ -50,6 +49,7 @@ def track(steps, continue_mac=CONTINUE, warn_mac=WARN):
     signatures: list of mode signatures; shares: list of {family: share} dicts of those modes.
     Returns the list of Branch.
     """
+    from scipy.optimize import linear_sum_assignment    # here: scipy.optimize costs 50 ms to import
     branches, open_ = [], {}          # open_: mode index at the last good step -> branch
     prev = None
     for k, step in enumerate(steps):
