@@ -172,12 +172,11 @@ def _solve_scaled(K, G, M, n_modes, method, sigma):
     if method == "gyroscopic":
         return _solve_gyroscopic(K, G, M, n_modes)
     n = K.shape[0]
-    try:
-        cK = scipy.linalg.cho_factor(K)        # stable state: K positive definite
-    except np.linalg.LinAlgError:
-        cK = None
+    # stable state: K positive definite (LAPACK's Cholesky as the test: scipy's cho_factor checks its input
+    # for NaN first, 30 µs of the 36-DOF solve)
+    positive = lapack.dpotrf(K, lower=1, clean=0)[1] == 0
     if G is None:
-        if cK is not None:
+        if positive:
             # reversed problem M x = μ K x, μ = 1/ω²: the wanted (small) ω² are the largest μ,
             # which Householder/QR methods deliver to relative accuracy (the direct K x = ω² M x
             # only to ε·ω²_max, and ω²_max/ω²_min ~ 1e10 for these elements)
@@ -196,7 +195,7 @@ def _solve_scaled(K, G, M, n_modes, method, sigma):
         I, Z = np.eye(n), np.zeros((n, n))
         A = np.block([[Z, I], [-Ks, -Gs]])
         B = np.block([[I, Z], [Z, Ms]])
-        if cK is not None:
+        if positive:
             # reversed pencil B z = μ A z, μ = 1/λ, for the same reason as above
             mu, Zv = scipy.linalg.eig(B, A)
             ok = np.isfinite(mu) & (mu != 0)

@@ -238,12 +238,15 @@ def _check_cancellation(modes, K, solver):
     ε κ by the rounding of K's entries — what a shear stand-in 1e8 times the bending stiffness did to a BModes
     deck (docs/sections.md: ε κ = 1.2 for flap 1 at 64 × p4, the frequency 3.5 % off; with the capped stand-in
     3.3e-6).  The backward error cannot see it: the pair is exact for the K that was assembled."""
-    A = np.abs(K)
+    if not modes:
+        return
     eps = np.finfo(float).eps
-    for m in modes:
-        x = np.abs(m.vector)
-        k = abs(np.vdot(m.vector, K @ m.vector))
-        m.condition = float(eps * (x @ A @ x) / k) if k > 0 else float("inf")
+    X = np.column_stack([m.vector for m in modes])
+    absolute = np.abs(X)
+    bound = np.einsum("ij,ij->j", absolute, np.abs(K) @ absolute)
+    k = np.abs(np.einsum("ij,ij->j", X.conj(), K @ X))
+    for m, b, kk in zip(modes, bound, k):
+        m.condition = float(eps * b / kk) if kk > 0 else float("inf")
     bad = [m for m in modes if m.condition > CONDITION_LIMIT]
     if bad:
         worst = max(bad, key=lambda m: m.condition)
