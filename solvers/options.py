@@ -125,6 +125,7 @@ _NUMBER_ENDINGS = ((("eps_target", "pep_target"), "a real number (the eigen solv
                    (("_rtol", "_atol", "_stol", "_tol", "_divergence_tolerance"), "a real number (a tolerance)", False),
                    (("_max_it", "_max_funcs", "_nev", "_ncv", "_mpd", "_restart"), "an integer (a count)", True))
 
+
 def _is_number(text, integer):
     """A number as Python reads it; not PETSc's words for a default ("default", "decide"), which its SNES
     takes for an iteration count and then stops without a converged reason (error 77, PETSc 3.18)."""
@@ -132,7 +133,7 @@ def _is_number(text, integer):
         value = float(text)
     except (TypeError, ValueError):
         return False
-    return not integer or value == int(value)
+    return not integer or value.is_integer()       # inf and nan are no count (int() of them raises)
 
 
 def invalid_numbers(names):

@@ -120,6 +120,9 @@ FAULT_CASES = [
     ("petsc-option-tolerance-not-a-number", {"args": ["-equilibrium_snes_divergence_tolerance", "abc"]}, 2,
      "a tolerance that is not a number: refused up front, where PETSc failed at every speed (exit 1)",
      "PETSc option -equilibrium_snes_divergence_tolerance abc: not a real number (a tolerance)"),
+    ("petsc-option-count-infinite", {"args": ["-equilibrium_snes_max_it", "inf"]}, 2,
+     "an infinite iteration count: refused up front like any other non-integer, not a traceback",
+     "PETSc option -equilibrium_snes_max_it inf: not an integer (a count)"),
     ("petsc-option-count-not-an-integer", {"env": {"PETSC_OPTIONS": "-equilibrium_snes_max_it default"}}, 2,
      "PETSc's word for a default as an iteration count, in PETSC_OPTIONS: refused up front, where the SNES took "
      "it and stopped without a converged reason at every speed (PETSc error 77)",
