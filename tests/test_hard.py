@@ -238,12 +238,13 @@ def _coned_deck(tmp_path, axial_factor, rpm, resolution=8):
     from rotblade.models import sections as S
     from rotblade.readers import bmodes
     from rotblade.scene import blade_file_scene, parse
-    s = S.RectangularSection(width=0.33528, thickness=0.033528, density=2699.23, youngs_modulus=7.27777e10,
-                             poisson_ratio=0.3)
+    blade, material = paper_scene()["blade"], paper_scene()["material"]
+    s = S.RectangularSection(blade["width"], blade["thickness"], material["density"], material["youngs_modulus"],
+                             material["poisson_ratio"])
     cols = bmodes.rectangle_columns(s, shear=False)
     cols["axial_stff"] *= axial_factor
     path = tmp_path / f"coned_{axial_factor:g}_{rpm:g}.bmi"
-    bmodes.write(path, cols, radius=8.178698, rot_rpm=rpm, precone=2.5)
+    bmodes.write(path, cols, radius=blade["length"], rot_rpm=rpm, precone=2.5)
     raw = blade_file_scene(path)
     raw["model"] = [{"name": "gebt", "type": "gebt", "resolution": resolution, "degree": 3}]
     scene = parse(raw, path=str(path))
