@@ -162,7 +162,7 @@ def page(doc):
                          f"ranks {by[1]['cpu']:.1f} → {by[2]['cpu']:.1f} s; memory {by[1]['maxrss_gb']:.2f} → "
                          f"{by[2]['maxrss_gb']:.2f} GB; frequencies equal to "
                          f"{max(abs(a / b - 1) for a, b in zip(by[2]['frequencies'], by[1]['frequencies'])):.0e}); "
-                         "two cores shared with other jobs.")
+                         + (f"{by[2]['conditions']}." if by[2].get("conditions") else "two cores shared with other jobs."))
     million = [r for r in rows if r.get("ok") and r["ndofs"] >= 1_000_000]
     for r in million:
         s = r["seconds"]
