@@ -60,6 +60,7 @@ class QuadraticEigenSolution:
     eigenvalues: np.ndarray       # λ
     vectors: np.ndarray           # columns φ, unit 2-norm (complex)
     backward_errors: np.ndarray
+    conditions: np.ndarray = None  # ε |x|ᵀ|K||x| / |xᴴKx| per pair (`cancellation`)
 
 
 class NotGyroscopic(ValueError):
@@ -67,14 +68,25 @@ class NotGyroscopic(ValueError):
     or G not skew)."""
 
 
-def backward_errors(K, G, M, lams, X):
-    """η(λ_i, X[:, i]) of every quadratic eigenpair at once (solvers/backward.py)."""
+def backward_errors(K, G, M, lams, X, KX=None):
+    """η(λ_i, X[:, i]) of every quadratic eigenpair at once (solvers/backward.py); `KX`: K @ X if at hand."""
     lams = np.asarray(lams)
-    R = K @ X + (M @ X) * lams ** 2
+    R = (K @ X if KX is None else KX) + (M @ X) * lams ** 2
     if G is not None:
         R = R + (G @ X) * lams
     norms = tuple(coefficient_norm(A) for A in (K, G, M))
     return backward.backward_error(np.linalg.norm(R, axis=0), lams, np.linalg.norm(X, axis=0), norms)
+
+
+def cancellation(K, X, KX=None):
+    """ε κ of every column x of X, κ = |x|ᵀ|K||x| / |xᴴKx| (inf where xᴴKx = 0): how far the rounding of K's
+    entries alone can move the pair's ω² when its stiffness xᴴKx is a cancellation of much larger terms
+    (solvers.eigen.CONDITION_LIMIT judges it); `KX`: K @ X if at hand."""
+    absolute = np.abs(X)
+    bound = np.einsum("ij,ij->j", absolute, np.abs(K) @ absolute)
+    k = np.abs(np.einsum("ij,ij->j", X.conj(), K @ X if KX is None else KX))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(k > 0, np.finfo(float).eps * bound / np.where(k > 0, k, 1.0), np.inf)
 
 
 def _select(lams, X, n_modes):
@@ -113,8 +125,9 @@ def solve_quadratic(K, G, M, n_modes=None, method="dense", sigma=0.0):
     sol = _solve_scaled(Ks, Gs, Ms, n_modes, method, sigma)
     X = D[:, None] * sol.vectors
     X = X / np.linalg.norm(X, axis=0)
-    be = backward_errors(K, G, M, sol.eigenvalues, X)
-    return QuadraticEigenSolution(sol.frequencies, sol.eigenvalues, X, be)
+    KX = K @ X                                  # the backward errors' and the cancellation's
+    be = backward_errors(K, G, M, sol.eigenvalues, X, KX)
+    return QuadraticEigenSolution(sol.frequencies, sol.eigenvalues, X, be, cancellation(K, X, KX))
 
 
 #: the largest ‖TU − US‖/‖T‖ of the real route's subspace that counts as invariant (else the Hermitian solve)
@@ -168,25 +181,44 @@ def _solve_gyroscopic(K, G, M, n_modes):
     return QuadraticEigenSolution(freq, 1j * freq, X / np.linalg.norm(X, axis=0), None)
 
 
+_SYGVX_LWORK = {}
+
+
+def _largest_reversed(K, M, n_modes):
+    """(ω² = 1/μ, x) of the n_modes largest μ of M x = μ K x by LAPACK's ?sygvx, the driver
+    scipy.linalg.eigh calls for a subset, called straight (its argument checks were 30 µs of a 36-DOF
+    solve; the same call, so the same numbers); None where K is not positive definite (?sygvx's
+    Cholesky of K stops: info > n) or the driver fails (scipy.linalg.eigh then decides)."""
+    n = K.shape[0]
+    if n not in _SYGVX_LWORK:
+        work, info = lapack.dsygvx_lwork(n, uplo="L")
+        _SYGVX_LWORK[n] = int(work.real) if info == 0 else None
+    if _SYGVX_LWORK[n] is None or not 0 < n_modes:
+        return None
+    mu, X, m, _, info = lapack.dsygvx(M, K, itype=1, jobz="V", range="I", il=max(n - n_modes, 0) + 1, iu=n,
+                                      uplo="L", lwork=_SYGVX_LWORK[n])
+    return (1.0 / mu[:m], X[:, :m]) if info == 0 else None
+
+
 def _solve_scaled(K, G, M, n_modes, method, sigma):
     if method == "gyroscopic":
         return _solve_gyroscopic(K, G, M, n_modes)
     n = K.shape[0]
+    if G is None:
+        # reversed problem M x = μ K x, μ = 1/ω², where K > 0 (a stable state): the wanted (small) ω² are
+        # the largest μ, which Householder/QR methods deliver to relative accuracy (the direct K x = ω² M x
+        # only to ε·ω²_max, and ω²_max/ω²_min ~ 1e10 for these elements)
+        subset = method != "dense" and n_modes is not None
+        found = _largest_reversed(K, M, n_modes) if subset else None
+        if found is None and lapack.dpotrf(K, lower=1, clean=0)[1] == 0:
+            mu, X = scipy.linalg.eigh(M, K, subset_by_index=[max(n - n_modes, 0), n - 1] if subset else None)
+            found = 1.0 / mu, X
+        w2, X = found if found is not None else scipy.linalg.eigh(K, M)
+        lams = np.where(w2 >= 0, 1j * np.sqrt(np.abs(w2)), np.sqrt(np.abs(w2)) + 0j)
+        return _select(lams, X.astype(complex), n_modes)
     # stable state: K positive definite (LAPACK's Cholesky as the test: scipy's cho_factor checks its input
     # for NaN first, 30 µs of the 36-DOF solve)
     positive = lapack.dpotrf(K, lower=1, clean=0)[1] == 0
-    if G is None:
-        if positive:
-            # reversed problem M x = μ K x, μ = 1/ω²: the wanted (small) ω² are the largest μ,
-            # which Householder/QR methods deliver to relative accuracy (the direct K x = ω² M x
-            # only to ε·ω²_max, and ω²_max/ω²_min ~ 1e10 for these elements)
-            sub = None if (method == "dense" or n_modes is None) else [max(n - n_modes, 0), n - 1]
-            mu, X = scipy.linalg.eigh(M, K, subset_by_index=sub)
-            w2 = 1.0 / mu
-        else:
-            w2, X = scipy.linalg.eigh(K, M)
-        lams = np.where(w2 >= 0, 1j * np.sqrt(np.abs(w2)), np.sqrt(np.abs(w2)) + 0j)
-        return _select(lams, X.astype(complex), n_modes)
     if method == "dense":
         nK, nM, nG = np.linalg.norm(K), np.linalg.norm(M), np.linalg.norm(G)
         gamma = np.sqrt(nK / nM)

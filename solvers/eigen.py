@@ -225,28 +225,21 @@ def _solve_dense(K, M, G, nmodes, t0):
         sol = solve_quadratic(K, G, M, nmodes, method=method)
     if len(sol.frequencies) < nmodes:
         raise EigenSolveError(f"dense solver ({method}) delivered {len(sol.frequencies)} of {nmodes} eigenpairs")
-    modes = _sort([Mode(complex(l), sol.vectors[:, i], float(sol.backward_errors[i]))
+    modes = _sort([Mode(complex(l), sol.vectors[:, i], float(sol.backward_errors[i]), float(sol.conditions[i]))
                    for i, l in enumerate(sol.eigenvalues)])
     _check(modes, "dense")
-    _check_cancellation(modes, K, "dense")
+    _check_cancellation(modes, "dense")
     return ModeSet(modes, "dense", {"method": method}, 1, len(modes), time.perf_counter() - t0)
 
 
-def _check_cancellation(modes, K, solver):
-    """The dense path's conditioning check (CONDITION_LIMIT, as _check_condition's for SLEPc): a mode whose
-    stiffness xᴴKx is a cancellation of much larger terms, κ = |x|ᵀ|K||x| / |xᴴKx|, has its ω² moved by up to
-    ε κ by the rounding of K's entries — what a shear stand-in 1e8 times the bending stiffness did to a BModes
-    deck (docs/sections.md: ε κ = 1.2 for flap 1 at 64 × p4, the frequency 3.5 % off; with the capped stand-in
-    3.3e-6).  The backward error cannot see it: the pair is exact for the K that was assembled."""
-    if not modes:
-        return
+def _check_cancellation(modes, solver):
+    """The dense path's conditioning check (CONDITION_LIMIT, as _check_condition's for SLEPc), on each mode's
+    `condition` ε κ, κ = |x|ᵀ|K||x| / |xᴴKx| (solvers.dense.cancellation): a mode whose stiffness xᴴKx is a
+    cancellation of much larger terms has its ω² moved by up to ε κ by the rounding of K's entries — what a
+    shear stand-in 1e8 times the bending stiffness did to a BModes deck (docs/sections.md: ε κ = 1.2 for
+    flap 1 at 64 × p4, the frequency 3.5 % off; with the capped stand-in 3.3e-6).  The backward error cannot
+    see it: the pair is exact for the K that was assembled."""
     eps = np.finfo(float).eps
-    X = np.column_stack([m.vector for m in modes])
-    absolute = np.abs(X)
-    bound = np.einsum("ij,ij->j", absolute, np.abs(K) @ absolute)
-    k = np.abs(np.einsum("ij,ij->j", X.conj(), K @ X))
-    for m, b, kk in zip(modes, bound, k):
-        m.condition = float(eps * b / kk) if kk > 0 else float("inf")
     bad = [m for m in modes if m.condition > CONDITION_LIMIT]
     if bad:
         worst = max(bad, key=lambda m: m.condition)

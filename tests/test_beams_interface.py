@@ -185,6 +185,21 @@ def test_shift_invert_equals_dense():
     assert np.allclose(undamped.frequencies, np.sort(sym)[:6], rtol=1e-9)
 
 
+def test_lowest_symmetric_pairs_are_scipys():
+    """Without Coriolis the dense path calls LAPACK's ?sygvx straight (solvers.dense._largest_reversed): the
+    driver scipy.linalg.eigh uses for a subset, with the same arguments, so the same numbers to the last
+    bit; an indefinite K (a divergent state) is handed back (None) to the general solve."""
+    from rotblade.solvers.dense import _largest_reversed
+    model = paper_model("gebt", resolution=2)
+    equilibrate(model, OMEGA0)
+    K, _, M = model.operators(OMEGA0)
+    n = K.shape[0]
+    w2, X = _largest_reversed(K, M, 6)
+    mu, Y = scipy.linalg.eigh(M, K, subset_by_index=[n - 6, n - 1])
+    assert np.array_equal(w2, 1.0 / mu) and np.array_equal(X, Y)
+    assert _largest_reversed(K - 2.0 * w2[-1] * M, M, 6) is None   # ω² shifted past the lowest: K indefinite
+
+
 # measured |ω_gyroscopic/ω_QZ − 1| at ω0 (the round-off of the two solves times each pencil's
 # eigenvalue condition, largest for the plate's ‖K‖/‖M‖; ARPACK's shift-invert against the QZ: 1.6e-12,
 # 2.7e-12, 5.8e-12, 4.0e-12, 3.4e-12): the larger of the reference LAPACK's and OpenBLAS's (scripts/
