@@ -206,7 +206,7 @@ class FiniteElementModel:
         saved.copy(self.x)
         self.x.ghostUpdate(addv=PETSc.InsertMode.INSERT, mode=PETSc.ScatterMode.FORWARD)
         n = b.norm()
-        b.destroy()
+        b.destroy(), saved.destroy()
         return n
 
     def reset(self):
@@ -248,6 +248,18 @@ class FiniteElementModel:
         else:
             state.copy(self.x)
             compat.scatter_forward(self.u)
+
+    def destroy(self):
+        """Destroy the model's matrices now (the model is not used after).  petsc4py does not destroy an
+        object Python drops but sets it aside on its communicator until a collective PETSc.garbage_cleanup,
+        and dolfinx frees the mesh's communicator with the mesh: a batch of the demo's solid kept 60 MB a
+        scene, the three matrices of each finished model."""
+        for A in self._mats.values():
+            A.destroy()
+        self._mats.clear()
+        self._assemblers.clear()
+        if hasattr(self, "_near_nullspace"):
+            self._near_nullspace.destroy()
 
     def max_strain(self):
         """The largest |principal Green–Lagrange strain| of the state whose stresses the modes see

@@ -65,6 +65,8 @@ class Model(Protocol):
 
     def conditioning_advice(self) -> str: ...          # what to change when K/M is too ill-conditioned
 
+    def destroy(self) -> None: ...                     # free its PETSc objects now (collective); not used after
+
     # mode shapes ------------------------------------------------------------------------------
     def mode_output_space(self) -> Any: ...            # a dolfinx space, or None (nodal polylines)
     def mode_points(self) -> Any: ...                  # (n, 3) global reference positions

@@ -273,6 +273,8 @@ class Study:
                     result = solver.solve(omega, good_omega)
                     if self.mode_writer:
                         self.mode_writer(model, spec.name, len(run.speeds), omega, result.modes)
+                    if good_state is not None:
+                        good_state.destroy()         # else only set aside on its communicator (models/fem.py's destroy)
                     good_state = model.save_state()
                     good_omega = omega if scene.effects.needs_equilibrium(omega) else None
                 except (EquilibriumError, EigenSolveError, PETSc.Error, ArithmeticError,
@@ -288,6 +290,9 @@ class Study:
                 self.on_speed_done(self)
             if solver:
                 solver.close()
+                if good_state is not None:
+                    good_state.destroy()
+                model.destroy()                      # its matrices now, not at the end of the process
             if self.branches:
                 run.branches = track([None if s.error else ([m.signature for m in s.modes],
                                                              [m.energy_shares for m in s.modes])

@@ -517,12 +517,12 @@ def rayleigh_refine(modeset, K, G, M, stiffness_quadratic=None):
     if G is not None:
         xgx = total(np.einsum("ij,ij->j", X[:, 0::2], GX[:, 1::2]))              # aᵀGb
     if stiffness_quadratic is not None:
-        v = K.createVecs()[0]
+        v, left = K.createVecs()
         for c in range(X.shape[1]):
             if not modes[c // 2].flagged:
                 v.setArray(X[:, c].copy())
                 xkx[c] = stiffness_quadratic(v)
-        v.destroy()
+        v.destroy(), left.destroy()
     for i, mode in enumerate(modes):
         if not mode.flagged:
             k, m = xkx[2 * i] + xkx[2 * i + 1], xmx[2 * i] + xmx[2 * i + 1]

@@ -288,7 +288,7 @@ class EquilibriumSolver:
     def destroy(self):
         if self._st_ksp is not None:
             self._st_ksp.destroy()
-        self.snes.destroy()
+        self.snes.destroy(), self.b.destroy(), self.xs.destroy()   # A is the problem's (create_matrix)
 
 
 def _true(text):

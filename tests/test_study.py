@@ -116,3 +116,40 @@ def test_the_modes_described_together_are_each_described_alone(spec):
         assert shares == pytest.approx(alone[0], rel=1e-13, abs=1e-15)
         np.testing.assert_allclose(signature, alone[1], rtol=1e-13, atol=1e-15 * np.abs(signature).max())
         assert sum(shares.values()) <= 1.0 + 1e-12 and max(shares.values()) > 0.5
+
+
+def test_a_finished_model_is_destroyed_and_nothing_piles_up_speed_by_speed(monkeypatch, capfd):
+    """petsc4py does not destroy an object Python drops: it sets it aside on the object's communicator until a
+    collective PETSc.garbage_cleanup, and dolfinx frees a mesh's communicator with the mesh, so what was set
+    aside there stays for good.  The study destroys every model it has finished with (its matrices freed:
+    before, a batch of the demo's solid kept 60 MB a scene), and what a model's run sets aside is the same
+    for 2 speeds as for 5 (before, a state vector and two more a speed)."""
+    import re
+    from petsc4py import PETSc
+    from rotblade.models import fem
+    from rotblade.models.beams import base
+
+    def aside(model):                       # the objects set aside on the model's communicator
+        capfd.readouterr()
+        PETSc.garbage_view(model.mesh.comm if hasattr(model, "mesh") else model.comm)
+        return int(re.search(r"Total entries: (\d+)", capfd.readouterr().out)[1])
+    at_build, during = {}, {}
+    build = registry.build
+
+    def spy_build(spec, scene, comm):
+        model = build(spec, scene, comm)
+        at_build[id(model)] = aside(model)
+        return model
+    monkeypatch.setattr(registry, "build", spy_build)
+    for cls in (fem.FiniteElementModel, base.BeamModel):
+        def spy(self, destroy=cls.destroy):
+            during.setdefault(self.type, []).append(aside(self) - at_build[id(self)])
+            matrices = list(getattr(self, "_mats", {}).values())
+            destroy(self)
+            assert all(A.handle == 0 for A in matrices)                    # the UFL models' K, M, G
+            assert hasattr(self, "mesh") or self.x.handle == 0              # a beam's state
+        monkeypatch.setattr(cls, "destroy", spy)
+    for n in (2, 5):
+        run_study(paper_scene(model=EVERY_TYPE, rotation={"speed_fractions": [k / (n - 1) for k in range(n)]}))
+    assert sorted(during) == sorted(registry.MODEL_TYPES)
+    assert all(counts[0] == counts[1] for counts in during.values()), during

@@ -172,6 +172,10 @@ class BeamModel(abc.ABC):
     def save_state(self):
         return self.x.copy()
 
+    def destroy(self):
+        """Destroy the state vector now (models/fem.py's destroy says why)."""
+        self.x.destroy()
+
     def restore_state(self, state):
         if state is None:
             self.reset()
