@@ -122,8 +122,8 @@ def test_a_finished_model_is_destroyed_and_nothing_piles_up_speed_by_speed(monke
     """petsc4py does not destroy an object Python drops: it sets it aside on the object's communicator until a
     collective PETSc.garbage_cleanup, and dolfinx frees a mesh's communicator with the mesh, so what was set
     aside there stays for good.  The study destroys every model it has finished with (its matrices freed:
-    before, a batch of the demo's solid kept 60 MB a scene), and what a model's run sets aside is the same
-    for 2 speeds as for 5 (before, a state vector and two more a speed)."""
+    before, a batch of the demo's solid kept 60 MB a scene), and its run, of 2 speeds or of 5, sets nothing
+    aside (before: a state vector and two more a speed, and a beam's tangent matrix)."""
     import re
     from petsc4py import PETSc
     from rotblade.models import fem
@@ -152,4 +152,4 @@ def test_a_finished_model_is_destroyed_and_nothing_piles_up_speed_by_speed(monke
     for n in (2, 5):
         run_study(paper_scene(model=EVERY_TYPE, rotation={"speed_fractions": [k / (n - 1) for k in range(n)]}))
     assert sorted(during) == sorted(registry.MODEL_TYPES)
-    assert all(counts[0] == counts[1] for counts in during.values()), during
+    assert all(counts == [0, 0] for counts in during.values()), during

@@ -149,6 +149,7 @@ class BeamModel(abc.ABC):
         d = np.abs(np.diag(self.tangent(self.q_ref, 0.0)))
         self.D = 1.0 / np.sqrt(np.where(d > 0, d, 1.0))
         self.x = PETSc.Vec().createSeq(self.ndofs, comm=self.comm)
+        self._matrices = []                   # what create_matrix handed out (destroy)
         self.omega = 0.0
         self._prestress = None                # dq of the linear prestress (set_prestress), or None
         self._state_mass = None               # (q, M(q)) of the last state_mass() call
@@ -173,7 +174,11 @@ class BeamModel(abc.ABC):
         return self.x.copy()
 
     def destroy(self):
-        """Destroy the state vector now (models/fem.py's destroy says why)."""
+        """Destroy the state vector and the matrices create_matrix handed out now (models/fem.py's destroy
+        says why; a matrix its user destroyed already is passed over)."""
+        for A in self._matrices:
+            A.destroy()
+        self._matrices.clear()
         self.x.destroy()
 
     def restore_state(self, state):
@@ -197,6 +202,7 @@ class BeamModel(abc.ABC):
     def create_matrix(self):
         A = PETSc.Mat().createDense((self.ndofs, self.ndofs), comm=self.comm)
         A.setUp()
+        self._matrices.append(A)             # the model's to destroy (the SNES does not destroy its P)
         return A
 
     def F(self, x, b):
