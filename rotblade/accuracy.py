@@ -296,9 +296,7 @@ class LadderRun:
         nmodes = min(self.modes + EXTRA_MODES, size.max_modes)
         results = modes_at(model, self.pilots, nmodes)
         ndofs = model.ndofs
-        destroy = getattr(model, "destroy", None)
-        if callable(destroy):
-            destroy()
+        model.destroy()                      # every model's (models/interface.py): its matrices now
         del model
         freqs, reported = {}, {}
         for omega, modes in zip(self.pilots, results):
