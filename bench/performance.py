@@ -395,7 +395,7 @@ def page(P, R):
         f"vs {rows[dense]['cpu_ms_median']:.2f} ms (scipy.linalg.eig, {2 * on['ndofs']}×{2 * on['ndofs']} pencil, with "
         f"vectors): ratio **{r_dense[0]:.1f}** ({r_dense[1]:.1f}–{r_dense[2]:.1f}) | {verdict(r_dense[0] <= 3.0)} | "
         f"eigen alone is {on['eigen_cpu_ms']:.1f} CPU ms (rotblade's dense path up to 80 DOFs: the Hermitian form of the "
-        f"gyroscopic problem, by the real route (TᵀT), {on['eigen_cpu_ms'] / rows[dense]['cpu_ms_median']:.2f} × the dense solve); the rest is equilibrium + operators + "
+        f"gyroscopic problem, by Ward & Gray's skew-tridiagonal route, {on['eigen_cpu_ms'] / rows[dense]['cpu_ms_median']:.2f} × the dense solve); the rest is equilibrium + operators + "
         "labels |")
     # 2. labels in the default sweep
     if "demo" in R:
@@ -487,7 +487,7 @@ def page(P, R):
               f"Coriolis, {off['cpu_ratio_median']:.1f} × without.  Of GEBT's speed the equilibrium from rest is "
               f"{share('equilibrium'):.0f} %, the operators {share('operators'):.0f} %, the labels "
               f"{share('labels'):.0f} % and the eigen solve {share('eigen'):.0f} % (the Hermitian form of the "
-              f"gyroscopic problem by its real route, solvers/dense.py: {on['eigen_cpu_ms'] / rows[dense]['cpu_ms_median']:.2f} × the "
+              f"gyroscopic problem by Ward & Gray's skew-tridiagonal route, solvers/dense.py: {on['eigen_cpu_ms'] / rows[dense]['cpu_ms_median']:.2f} × the "
               "full dense eig of the linearisation)"
               + (f"; {100 * jets:.0f} % of the speed's own time is still in models/beams/jet.py" if jets else "")
               + f".  The equilibrium and operators take {rest_ms:.2f} ms: {on['newton_iterations']} Newton "

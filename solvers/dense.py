@@ -36,10 +36,14 @@ right one skew, so with z = Lᵀy the reversed problem μ z = T z, μ = 1/λ, ha
 
 and iT is Hermitian: its eigenvalues are ±1/ω, real, the system is gyroscopically stable
 (λ = ±iω; the theorem that K > 0 makes it so), and the largest n_modes of them — the lowest
-frequencies, to relative accuracy — come from one real symmetric eigensolve of TᵀT and a small
-Hermitian Rayleigh–Ritz (or, where that subspace is not invariant, a partial Hermitian ?heevr of iT).
-Its cost grows as (2n)³: at 54 DOFs it took 0.69× the time of ARPACK's shift-invert on the same
-pencil, beyond ≈ 80 DOFs more (solvers.eigen.GYROSCOPIC_DENSE_MAX).  Where K or M is not
+frequencies, to relative accuracy — come from the real skew T alone (Ward & Gray 1978): LAPACK's
+Householder reduction ?gehrd, T = Q H Qᵀ, leaves H skew-tridiagonal (an orthogonal similarity keeps T
+skew), and H's odd–even permutation is [0 A; −Aᵀ 0] with A an n × n bidiagonal of H's subdiagonal, so
+θ = 1/ω are A's singular values: the largest from the tridiagonal AᵀA (?stev)
+and their vectors with Q.  Every step is an orthogonal transformation or a symmetric tridiagonal
+eigensolve: equal frequencies too, with no subspace to check.  Its cost
+grows as (2n)³: at 54 DOFs it took 0.69× the time of ARPACK's shift-invert on the same pencil, beyond
+≈ 80 DOFs more (solvers.eigen.GYROSCOPIC_DENSE_MAX).  Where K or M is not
 positive definite (a divergent or unstable state) or G is not skew, the call says so
 (`NotGyroscopic`) and solvers.eigen falls back to the general linearisation.
 """
@@ -130,23 +134,10 @@ def solve_quadratic(K, G, M, n_modes=None, method="dense", sigma=0.0):
     return QuadraticEigenSolution(sol.frequencies, sol.eigenvalues, X, be, cancellation(K, X, KX))
 
 
-#: the largest ‖TU − US‖/‖T‖ of the real route's subspace that counts as invariant (else the Hermitian solve)
-INVARIANCE_TOLERANCE = 1e-10
-
-
-def _solve_gyroscopic(K, G, M, n_modes):
-    """The n_modes lowest pairs of the scaled gyroscopic pencil through the Hermitian iT (module doc).
-
-    The real route first: TᵀT = −T² is real symmetric with the eigenvalues θ² of iT, each twice, and the
-    eigenvectors of its 2(n_modes + 1) largest span an invariant subspace of T (the n_modes + 1 lowest
-    modes' [φ; λφ] planes) when the cut falls between two distinct θ; the Rayleigh–Ritz of iT on that
-    subspace (a Hermitian problem of that size) gives the pairs.  One real LAPACK ?syevd of the 2n × 2n
-    matrix costs 0.58 × the complex partial ?heevr of iT it replaces (0.20 vs 0.35 ms at 36 DOFs).  Where
-    the subspace is not invariant to INVARIANCE_TOLERANCE (a cluster of equal θ cut in two) the Hermitian
-    solve of iT decides."""
+def skew_form(K, G, M):
+    """(L_K, T): the Cholesky factor of K and the real skew T of the Hermitian form iT (module doc) of a
+    gyroscopic pencil; NotGyroscopic where G is not skew or K or M is not positive definite."""
     n = K.shape[0]
-    if n_modes is None:
-        n_modes = n
     if G is None or np.linalg.norm(G + G.T) > 1e-13 * np.linalg.norm(G):
         raise NotGyroscopic("G is not skew-symmetric")
     LK, info_k = lapack.dpotrf(K, lower=1, clean=1)
@@ -157,28 +148,68 @@ def _solve_gyroscopic(K, G, M, n_modes):
     Gh, _ = lapack.dtrtrs(LK, np.ascontiguousarray(lapack.dtrtrs(LK, G, lower=1)[0].T), lower=1)
     T = np.zeros((2 * n, 2 * n))
     T[:n, :n], T[:n, n:], T[n:, :n] = -Gh.T, -C, C.T
-    T = 0.5 * (T - T.T)                                    # skew to the last bit
-    theta = Z = None
-    wanted = 2 * (n_modes + 1)
-    if wanted < 2 * n:
-        w, U, info = lapack.dsyevd(T.T @ T, lower=1)
-        if info == 0 and w[-1] > 0:
-            U = U[:, -wanted:]
-            TU = T @ U
-            S = U.T @ TU
-            S = 0.5 * (S - S.T)
-            if np.linalg.norm(TU - U @ S) <= INVARIANCE_TOLERANCE * np.sqrt(w[-1]) * np.sqrt(wanted):
-                th, Y = np.linalg.eigh(1j * S)
-                theta, Z = th[::-1][:n_modes], U @ Y[:, ::-1][:, :n_modes]
-    if theta is None:
-        theta, Z = scipy.linalg.eigh(1j * T, subset_by_index=[2 * n - n_modes, 2 * n - 1], driver="evr")
-        theta, Z = theta[::-1], Z[:, ::-1]                 # θ = 1/ω, largest first
+    return LK, 0.5 * (T - T.T)                               # skew to the last bit
+
+
+def _solve_gyroscopic(K, G, M, n_modes):
+    """The n_modes lowest pairs of the scaled gyroscopic pencil through the Hermitian iT (module doc)."""
+    n = K.shape[0]
+    n_modes = n if n_modes is None else n_modes
+    LK, T = skew_form(K, G, M)
+    theta, Z = skew_pairs(T, n_modes)
     if not np.all(theta > 0):
         raise NotGyroscopic("a non-positive 1/ω")
     Xr, _ = lapack.dtrtrs(LK, np.hstack([Z[:n].real, Z[:n].imag]), lower=1, trans=1)   # φ = L_K⁻ᵀ z₁
     X = Xr[:, :n_modes] + 1j * Xr[:, n_modes:]
     freq = 1.0 / theta
     return QuadraticEigenSolution(freq, 1j * freq, X / np.linalg.norm(X, axis=0), None)
+
+
+_GEHRD_LWORK = {}
+
+
+def skew_pairs(T, k):
+    """(θ, Z): the k largest eigenvalues θ of the Hermitian iT, T real skew-symmetric of even order 2n, in
+    descending order, and orthonormal eigenvectors (iT z = θ z), by Ward & Gray's route (module doc).
+
+    ?gehrd: T = Q H Qᵀ, H skew-tridiagonal with subdiagonal e (the skew part of H's two off-diagonals;
+    the rest of H is round-off of T's size, dropped: an exact orthogonal similarity of a T perturbed by
+    ε‖T‖).  H's rows and columns in the order 0, 2, 4, … then 1, 3, 5, … form [0 A; −Aᵀ 0], A lower
+    bidiagonal with diagonal a = −e₀, −e₂, … and subdiagonal b = e₁, e₃, …; with A v = σ u, Aᵀ u = σ v,
+    iT has θ = σ with the vector Q [u; −iv]/√2 (the order undone).  σ² and v come from the symmetric
+    tridiagonal AᵀA (n × n) by LAPACK's implicit QL/QR ?stev (orthogonal vectors for a cluster too; at
+    n = 36 in 0.6 × the time of MRRR's ?stemr for the wanted values only), u = A v / σ.  Squaring costs
+    relative accuracy towards the far end of the k only: θ_k to ε (θ₁/θ_k)², as with any route through
+    −T²."""
+    N = T.shape[0]
+    if N not in _GEHRD_LWORK:
+        _GEHRD_LWORK[N] = max(int(lapack.dgehrd_lwork(N)[0]), N)
+    H, tau, info = lapack.dgehrd(T, lwork=_GEHRD_LWORK[N])
+    if info != 0:
+        raise NotGyroscopic(f"LAPACK ?gehrd failed (info {info})")
+    e = 0.5 * (np.diagonal(H, -1) - np.diagonal(H, 1))
+    a, b = -e[0::2], e[1::2]
+    d = a * a
+    d[:-1] += b * b
+    if d.size == 1:                                           # one DOF: AᵀA = d, no off-diagonal for ?stev
+        s2, V, info = d, np.ones((1, 1)), 0
+    else:
+        s2, V, info = lapack.dstev(d, b * a[1:], compute_v=1)  # AᵀA: diagonal d, off-diagonal b a₊
+    if info != 0:
+        raise NotGyroscopic(f"LAPACK ?stev failed (info {info})")
+    sigma = np.sqrt(np.maximum(s2[::-1][:k], 0.0))
+    V = V[:, ::-1][:, :k]
+    U = a[:, None] * V
+    U[1:] += b[:, None] * V[:-1]
+    U /= np.where(sigma > 0, sigma, 1.0)
+    # Q [u; −iv] without forming Q: its reflectors, stored below H's subdiagonal, applied to the 2k real
+    # columns by ?ormqr as ?ormhr does (Q's first row and column are e₀)
+    Y = np.zeros((N, 2 * k))
+    Y[0::2, :k], Y[1::2, k:] = U, -V
+    Y[1:], _, info = lapack.dormqr("L", "N", H[1:, :-1], tau, Y[1:], lwork=max(64 * 2 * k, 1))
+    if info != 0:
+        raise NotGyroscopic(f"LAPACK ?ormqr failed (info {info})")
+    return sigma, (Y[:, :k] + 1j * Y[:, k:]) / np.sqrt(2.0)
 
 
 _SYGVX_LWORK = {}

@@ -144,8 +144,9 @@ class ModeSet:
 
 
 #: up to this many DOFs the dense path solves a gyroscopic problem as the Hermitian iT (solvers/dense.py):
-#: by its real route (TᵀT) it costs 0.69× ARPACK's shift-invert at 54 DOFs, 0.93× at 72, 1.28× at 90 and
-#: 2.5× at 144 (CPU time, GEBT p = 3 on the paper blade at ω0, 6 modes, one BLAS thread, quiet machine)
+#: by Ward & Gray's skew-tridiagonal route it costs 0.56× ARPACK's shift-invert at 54 DOFs, 0.71× at 72,
+#: 1.02× at 90 and 2.5× at 144 (CPU time, GEBT p = 3 on the paper blade at ω0, 6 modes, one BLAS thread,
+#: quiet machine, AMD EPYC)
 GYROSCOPIC_DENSE_MAX = 80
 
 #: numpy operators up to this size take the dense path (scipy), larger ones go to SLEPc

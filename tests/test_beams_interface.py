@@ -227,41 +227,40 @@ def test_gyroscopic_hermitian_form_equals_qz(name):
     np.testing.assert_allclose(cos, 1.0, atol=1e-9)
 
 
-def test_gyroscopic_real_route_equals_the_hermitian_solve(monkeypatch):
-    """The real route of the structured solve (TᵀT's invariant subspace and a Rayleigh–Ritz, solvers/dense.py)
-    against the Hermitian ?heevr of iT it stands in for (forced by an invariance tolerance nothing meets),
-    GEBT at ω0: the same six frequencies to 1e-13 (measured 1.2e-15), the same shapes."""
+def test_skew_route_equals_the_hermitian_solve():
+    """Ward & Gray's route of the structured solve (?gehrd to skew-tridiagonal, the bidiagonal's singular
+    values, solvers/dense.skew_pairs) against LAPACK's Hermitian ?heevr of iT itself, on the skew T of GEBT
+    at ω0 (paper blade, 2 × p3): the six largest θ = 1/ω to 1e-14 of θ₁ = ‖T‖ (measured 1.2e-15), each
+    vector an eigenvector of iT to 5e-15 ‖T‖ (measured 6.9e-16) and the six orthonormal to 1e-14
+    (measured 1.3e-15)."""
     from rotblade.solvers import dense
     model = paper_model("gebt", resolution=2)
     equilibrate(model, OMEGA0)
-    K, G, M = model.operators(OMEGA0)
-    real = solve_quadratic(K, G, M, 6, method="gyroscopic")
-    monkeypatch.setattr(dense, "INVARIANCE_TOLERANCE", -1.0)
-    herm = solve_quadratic(K, G, M, 6, method="gyroscopic")
-    np.testing.assert_allclose(real.frequencies, herm.frequencies, rtol=1e-13, atol=0)
-    np.testing.assert_allclose(np.abs(np.sum(np.conj(real.vectors) * herm.vectors, axis=0)), 1.0, atol=1e-9)
+    K, G, M = (np.asarray(A) for A in model.operators(OMEGA0))
+    D = dense.equilibration(K, M)
+    _, T = dense.skew_form(*(D[:, None] * A * D[None, :] for A in (K, G, M)))
+    theta, Z = dense.skew_pairs(T, 6)
+    exact = scipy.linalg.eigh(1j * T, eigvals_only=True, driver="evr")[::-1][:6]
+    np.testing.assert_allclose(theta, exact, rtol=0, atol=1e-14 * exact[0])
+    assert np.linalg.norm(1j * T @ Z - Z * theta, axis=0).max() <= 5e-15 * exact[0]
+    np.testing.assert_allclose(Z.conj().T @ Z, np.eye(6), atol=1e-14)
 
 
 @pytest.mark.parametrize("nmodes", [1, 2, 3])
-def test_gyroscopic_cluster_at_the_cut(monkeypatch, nmodes):
+def test_gyroscopic_cluster_of_equal_frequencies(nmodes):
     """Double frequencies (K = diag(1, 1, 4, 4, 9, 9, 16, 16), M = 1, a weak Coriolis coupling inside each
-    pair: ω = 1 ± ε, 2 ± ε, …): the real route takes nmodes + 1 modes' subspace, which cuts a pair in two
-    where nmodes is even (2: ω = 1 ± ε and one of 2 ± ε, not invariant to 1e-10), and then the Hermitian
-    solve decides; every answer is exact."""
-    from rotblade.solvers import dense
+    pair: ω = 1 ± ε, 2 ± ε, …), asked for a number of modes that cuts a pair in two (2) or not (1, 3):
+    the structured solve's transformations are orthogonal throughout, so every answer is exact to 2e-15
+    (measured 2.2e-16) with a backward error below 1e-16 (measured 7.1e-18)."""
     eps = 1e-9
     K = np.diag([1.0, 1.0, 4.0, 4.0, 9.0, 9.0, 16.0, 16.0])
     G = np.zeros((8, 8))
     for i in range(0, 8, 2):
         G[i, i + 1], G[i + 1, i] = -2 * eps, 2 * eps          # (K + λG + λ²)φ = 0: λ = i(√k ± ε) to O(ε²)
-    calls = []
-    hermitian = scipy.linalg.eigh
-    monkeypatch.setattr(dense.scipy.linalg, "eigh", lambda *a, **k: calls.append(1) or hermitian(*a, **k))
     sol = solve_quadratic(K, G, np.eye(8), nmodes, method="gyroscopic")
     exact = np.sort(np.concatenate([np.sqrt(np.diag(K))[::2] + d for d in (-eps, eps)]))[:nmodes]
-    np.testing.assert_allclose(sol.frequencies, exact, rtol=1e-12, atol=0)
-    assert sol.backward_errors.max() < 1e-15
-    assert bool(calls) == (nmodes % 2 == 0)        # the Hermitian solve where the cut splits a pair
+    np.testing.assert_allclose(sol.frequencies, exact, rtol=2e-15, atol=0)
+    assert sol.backward_errors.max() < 1e-16
 
 
 def test_gyroscopic_form_refuses_an_unstable_state():
