@@ -270,6 +270,34 @@ def solid_measure(repeats=3):
             "petsc_options": os.environ.get("PETSC_OPTIONS", "")}
 
 
+#: the pauses before a call in idle_wake (seconds): none, about one pyBModes round-trip, and a long one
+IDLE_PAUSES = (0.0, 0.005, 0.03)
+
+
+def idle_wake(elements=2, degree=3, calls=120, skip=20):
+    """The same GEBT speed (Coriolis on, from rest, the model warm) called `calls` times after a pause of
+    each IDLE_PAUSES, the median CPU time per call after the first `skip`: what the machine's wake from
+    idling (caches, clocks) adds to a call's own work.  A single call between two readings of pyBModes
+    (bench/peers.py's rounds) comes after such a pause; a sweep's speeds do not."""
+    from rotblade.examples import paper_model
+    from rotblade.study import SpeedSolver
+    m = paper_model("gebt", resolution=elements, degree=degree)
+    s = SpeedSolver(m, peers.NMODES)
+    out = {}
+    for pause in IDLE_PAUSES:
+        cpu = []
+        for _ in range(calls):
+            if pause:
+                time.sleep(pause)
+            m.reset()
+            c0 = time.process_time()
+            s.solve(peers.OMEGA0, None)
+            cpu.append(time.process_time() - c0)
+        out[str(pause)] = float(np.median(cpu[skip:]))
+    s.close()
+    return out
+
+
 def profile_gebt(elements=2, degree=3, top=18):
     """cProfile of GEBT one speed at ω0 from rest (Coriolis on), the model built beforehand."""
     from rotblade.examples import paper_model
@@ -327,6 +355,16 @@ def large_row(L):
             + "[solid3d_large.md](solid3d_large.md), [docs/solvers.md](../solvers.md) |")
 
 
+def idle_text(w):
+    """The idle-wake measurement (idle_wake) as a clause of the GEBT row, or nothing."""
+    if not w:
+        return ""
+    base = w[str(IDLE_PAUSES[0])]
+    after = ", ".join(f"{1e3 * w[str(p)]:.2f} ms after {1e3 * p:.0f} ms ({w[str(p)] / base:.2f} ×)" for p in IDLE_PAUSES[1:])
+    return (f"; the same call, the model warm, takes {1e3 * base:.2f} CPU ms back to back, {after} idle (`idle_wake`): "
+            "a single call between two of pyBModes' pays for the machine's wake, which a sweep does not")
+
+
 def verdict(ok):
     return "**met**" if ok else "**not met**"
 
@@ -368,15 +406,15 @@ def page(P, R):
            f"{100 * rows[main]['error_flap']:.3f} %)")
     lines.append(
         f"| GEBT, paper blade, one speed, library call, 2 cubic elements ({acc}): full physics ≤ pyBModes' "
-        f"time | CPU {on['cpu_ms_median']:.1f} ms vs {rows[main]['cpu_ms_median']:.2f} ms: ratio "
-        f"**{on['cpu_ratio_median']:.1f}** ({on['cpu_ratio_min']:.1f}–{on['cpu_ratio_max']:.1f}); wall time ratio "
-        f"{on['ratio_median']:.1f}; against `RotatingBlade.run()` with its defaults "
-        f"{gebt_pair_ratio(P, g_on, api['what'])[0]:.1f}{warm(on)} | "
+        f"time | CPU {on['cpu_ms_median']:.2f} ms vs {rows[main]['cpu_ms_median']:.2f} ms: ratio "
+        f"**{on['cpu_ratio_median']:.2f}** ({on['cpu_ratio_min']:.2f}–{on['cpu_ratio_max']:.2f}); wall time ratio "
+        f"{on['ratio_median']:.2f}; against `RotatingBlade.run()` with its defaults "
+        f"{gebt_pair_ratio(P, g_on, api['what'])[0]:.2f}{warm(on)} | "
         f"{verdict(max(on['cpu_ratio_median'], on.get('warm_cpu_ratio_median', 0)) <= 1.0)} | "
         f"CPU ms: equilibrium {on['equilibrium_cpu_ms']:.1f} ({on['newton_iterations']} Newton it.) + operators "
         f"{on['operators_cpu_ms']:.1f} + eigen {on['eigen_cpu_ms']:.1f} + labels {on['labels_cpu_ms']:.1f}; the "
         "equilibrium alone is " + f"{on['equilibrium_cpu_ms'] / rows[main]['cpu_ms_median']:.2f} × pyBModes' "
-        "whole speed (profile below) |")
+        "whole speed (profile below)" + idle_text(R.get("idle_wake")) + " |")
     lp = rows.get(peers.PYBMODES_PHYSICS, off)      # an earlier run's page had no linear-prestress row
     lines.append(
         f"| GEBT with pyBModes' physics (Coriolis off, the centrifugal tension of the undeformed blade: "
@@ -400,13 +438,16 @@ def page(P, R):
     # 2. labels in the default sweep
     if "demo" in R:
         g = R["demo"]["models"]["gebt"]
-        share = g["labels"] / g["total"]
+        shares = R["demo"].get("gebt_label_shares") or [g["labels"] / g["total"]]
+        share = float(np.median(shares))
+        spread = (f" (median of the {len(shares)} demo runs: {', '.join(f'{100 * x:.1f}' for x in shares)} %)"
+                  if len(shares) > 1 else "")
         lines.append(
             f"| GEBT in the default sweep: labels ≤ 10 % of a speed | {1e3 * g['per_speed_mean']:.1f} ms per speed, "
-            f"labels {1e3 * g['labels'] / 11:.1f} ms: **{100 * share:.1f} %** | {verdict(share <= 0.10)} | "
+            f"labels {1e3 * g['labels'] / 11:.1f} ms: **{100 * share:.1f} %**{spread} | {verdict(share <= 0.10)} | "
             f"per speed: equilibrium {1e3 * g['equilibrium'] / 11:.1f}, operators {1e3 * g['operators'] / 11:.1f}, "
             f"eigen {1e3 * g['eigen'] / 11:.1f}, labels {1e3 * g['labels'] / 11:.1f} ms (mean of the 11 speeds of "
-            "the demo run below) |")
+            "the median demo run below) |")
     # 3. tables
     if "tables" in R:
         T = R["tables"]
@@ -483,8 +524,8 @@ def page(P, R):
     jets = prof.get("own_shares", {}).get("jet.py")
     share = lambda k: 100 * on[k + "_cpu_ms"] / on["cpu_ms_median"]
     rest_ms = on["cpu_ms_median"] - on["eigen_cpu_ms"] - on["labels_cpu_ms"]
-    lines += ["", f"Reading: at the same accuracy GEBT costs {on['cpu_ratio_median']:.1f} × pyBModes' speed with "
-              f"Coriolis, {off['cpu_ratio_median']:.1f} × without.  Of GEBT's speed the equilibrium from rest is "
+    lines += ["", f"Reading: at the same accuracy GEBT costs {on['cpu_ratio_median']:.2f} × pyBModes' speed with "
+              f"Coriolis, {off['cpu_ratio_median']:.2f} × without.  Of GEBT's speed the equilibrium from rest is "
               f"{share('equilibrium'):.0f} %, the operators {share('operators'):.0f} %, the labels "
               f"{share('labels'):.0f} % and the eigen solve {share('eigen'):.0f} % (the Hermitian form of the "
               f"gyroscopic problem by Ward & Gray's skew-tridiagonal route, solvers/dense.py: {on['eigen_cpu_ms'] / rows[dense]['cpu_ms_median']:.2f} × the "
@@ -618,7 +659,9 @@ def main(argv=None):
                     runs, ys = bracket(stick, lambda: [demo_run(d, WALL_BOUND) for _ in range(DEMO_RUNS)])
                     out = sorted(runs, key=lambda r: r["cpu"])[len(runs) // 2]     # the median run, its parts
                     return dict(out, yardstick_ms=ys, warmup_wall=warm, cpu_runs=[r["cpu"] for r in runs],
-                                wall_runs=[r["wall"] for r in runs])
+                                wall_runs=[r["wall"] for r in runs],
+                                gebt_label_shares=[r["models"]["gebt"]["labels"] / r["models"]["gebt"]["total"]
+                                                   for r in runs])
                 row("demo", demo_row)
             if "solid" not in args.skip:
                 def solid_row():
@@ -629,6 +672,7 @@ def main(argv=None):
             stick.close()
     if "profile" not in args.skip:
         R["profile"] = profile_gebt()
+        R["idle_wake"] = idle_wake()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     R["skipped"] = skipped
