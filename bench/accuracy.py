@@ -108,7 +108,7 @@ def main(argv=None):
     machine = f"{platform.machine()}, {os.cpu_count()} cores"
     lines = [f"Paper blade, ν = 0.3, Ω = 0 and ω0; errors against the 3D solid Q3 160x8x2 (252 525 DOFs); "
              f"time: both speeds, best of two runs, JIT excluded; machine: {machine}.", "",
-             "| case | DOFs | time [s] | peak RSS [MB] | " + " | ".join(NAMES) + " |",
+             "| case | DOFs | time [s] | peak RSS [MiB] | " + " | ".join(NAMES) + " |",
              "|---" * (4 + len(NAMES)) + "|"]
     for r in rows:
         lines.append(f"| {r['label']} | {r['ndofs']} | {r['seconds']:.3f} | {r['peak_rss_mb']:.0f} | "

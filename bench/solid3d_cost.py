@@ -117,7 +117,7 @@ def main():
     machine = f"{platform.machine()}, {os.cpu_count()} cores, {platform.python_version()}"
     lines = [f"Paper blade (ν = 0.3) at ω0 = {OMEGA0} rad/s; machine: {machine}; best of 3; errors against "
              f"Q{FINEST[1]} {'x'.join(map(str, FINEST[0]))}.", "",
-             "| mesh | Q | DOFs | equilibrium [s] | operators [s] | modes [s] | EPS ref. [s] | ratio | peak RSS [MB] "
+             "| mesh | Q | DOFs | equilibrium [s] | operators [s] | modes [s] | EPS ref. [s] | ratio | peak RSS [MiB] "
              "| max err at 0 | max err at ω0 |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         e0 = max(r[f"err_{n}_0"] for n in names)

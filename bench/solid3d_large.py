@@ -63,7 +63,7 @@ def one(res, solver):
     wall = time.perf_counter() - t0
     s.close()
     cpu = comm.allreduce(time.process_time() - c0, op=MPI.SUM)
-    rss = comm.allreduce(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, op=MPI.SUM)   # kB on Linux
+    rss = comm.allreduce(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, op=MPI.SUM)   # KiB on Linux
     return {"resolution": list(res), "solver": solver, "ndofs": m.ndofs, "ranks": comm.size, "ok": True,
             "wall": wall, "setup_wall": t1 - t0, "cpu": cpu, "maxrss_gb": rss / 1024 ** 2,
             "seconds": r.seconds, "newton": r.equilibrium["iterations"],
@@ -116,7 +116,7 @@ def page(doc):
              "one speed at ω0 from rest (nonlinear equilibrium), Coriolis off (EPS GHEP, shift-and-invert about 0, "
              "6 modes), each case in a process of its own; time and memory summed over the ranks "
              "(getrusage maxrss); one BLAS thread.  **Loaded machine**: absolute times are upper bounds.", "",
-             "| mesh | DOFs | solver | ranks | wall [s] | CPU [s] | peak memory [GB] | CPU µs / DOF | memory kB / DOF | "
+             "| mesh | DOFs | solver | ranks | wall [s] | CPU [s] | peak memory [GiB] | CPU µs / DOF | memory KiB / DOF | "
              "Newton it. | flap 1 [rad/s] | vs MUMPS |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         mesh = "×".join(map(str, r["resolution"]))
@@ -144,7 +144,7 @@ def page(doc):
     if F:
         lines += ["**Projection to 1 000 000 DOFs** (power laws fitted to the largest serial runs of each path; "
                   "not measured):", "", "| solver | fitted on DOFs | CPU ∝ N^a | memory ∝ N^b | CPU at 1M [min] | "
-                  "memory at 1M [GB] | CPU at 1M at the largest run's CPU per DOF [min] |", "|---|---|---|---|---|---|---|"]
+                  "memory at 1M [GiB] | CPU at 1M at the largest run's CPU per DOF [min] |", "|---|---|---|---|---|---|---|"]
         for k, f in F.items():
             lines.append(f"| {k} | {', '.join(f'{n:,}' for n in f['sizes'])} | a = {f['cpu_exponent']:.2f} | "
                          f"b = {f['memory_exponent']:.2f} | {f['cpu_at_target'] / 60:.0f} | {f['memory_gb_at_target']:.1f} | "
@@ -160,17 +160,18 @@ def page(doc):
             lines.append(f"mpirun -n 1 vs -n 2, {'×'.join(map(str, res))} {solver}: wall {by[1]['wall']:.1f} s → "
                          f"{by[2]['wall']:.1f} s, speed-up **{by[1]['wall'] / by[2]['wall']:.2f}** (CPU summed over "
                          f"ranks {by[1]['cpu']:.1f} → {by[2]['cpu']:.1f} s; memory {by[1]['maxrss_gb']:.2f} → "
-                         f"{by[2]['maxrss_gb']:.2f} GB; frequencies equal to "
+                         f"{by[2]['maxrss_gb']:.2f} GiB; frequencies equal to "
                          f"{max(abs(a / b - 1) for a, b in zip(by[2]['frequencies'], by[1]['frequencies'])):.0e}); "
                          + (f"{by[2]['conditions']}." if by[2].get("conditions") else "two cores shared with other jobs."))
     million = [r for r in rows if r.get("ok") and r["ndofs"] >= 1_000_000]
     for r in million:
         s = r["seconds"]
-        met = r["wall"] <= 600 and r["maxrss_gb"] <= 16
+        gb = r["maxrss_gb"] * 1024 ** 3 / 1e9          # maxrss is KiB: the target's GB are 10⁹ bytes
+        met = r["wall"] <= 600 and gb <= 16
         lines.append(f"**{r['ndofs']:,} DOFs, measured** ({'×'.join(map(str, r['resolution']))}, {r['solver']}, "
                      f"{r['ranks']} rank{'s' if r['ranks'] > 1 else ''}"
                      + (f"; {r['conditions']}" if r.get("conditions") else "") + f"): wall {r['wall']:.0f} s "
-                     f"({r['wall'] / 60:.1f} min), CPU {r['cpu']:.0f} s, peak memory {r['maxrss_gb']:.1f} GB; "
+                     f"({r['wall'] / 60:.1f} min), CPU {r['cpu']:.0f} s, peak memory {r['maxrss_gb']:.2f} GiB ({gb:.1f} GB); "
                      f"equilibrium {s['equilibrium']:.0f} s ({r['newton']} Newton it.), operators "
                      f"{s['operators']:.0f} s, modes {s['eigen']:.0f} s; flap 1 {r['frequencies'][0]:.6f} rad/s, "
                      f"largest backward error {r['backward_error']:.1e}.  Target ≤ 10 min and ≤ 16 GB: "

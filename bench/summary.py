@@ -89,7 +89,7 @@ def main(argv=None):
         "Time: Ω = 0 and ω0, best of two runs, JIT excluded.  From `bench/summary.py`.", 100) + [
         "",
         "| model | resolution | DOFs | paper, Ω = 0 | paper, ω0 | converged solid, Ω = 0 | converged solid, ω0 "
-        "| time [s] | peak RSS [MB] |",
+        "| time [s] | peak RSS [MiB] |",
         "|---" * 9 + "|",
     ]
     for m in scene["model"]:
