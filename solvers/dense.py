@@ -42,8 +42,8 @@ skew), and H's odd–even permutation is [0 A; −Aᵀ 0] with A an n × n bidia
 θ = 1/ω are A's singular values: the largest from the tridiagonal AᵀA (?stev)
 and their vectors with Q.  Every step is an orthogonal transformation or a symmetric tridiagonal
 eigensolve: equal frequencies too, with no subspace to check.  Its cost
-grows as (2n)³: at 54 DOFs it took 0.69× the time of ARPACK's shift-invert on the same pencil, beyond
-≈ 80 DOFs more (solvers.eigen.GYROSCOPIC_DENSE_MAX).  Where K or M is not
+grows as (2n)³: at 54 DOFs it takes 0.56× the time of ARPACK's shift-invert on the same pencil, at
+90 DOFs 1.02× (solvers.eigen.GYROSCOPIC_DENSE_MAX).  Where K or M is not
 positive definite (a divergent or unstable state) or G is not skew, the call says so
 (`NotGyroscopic`) and solvers.eigen falls back to the general linearisation.
 """
