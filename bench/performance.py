@@ -337,15 +337,16 @@ def large_row(L):
     """The largest-solid row from bench/solid3d_large.py's JSON (docs/results/solid3d_large.json)."""
     done = [r for r in L["rows"] if r.get("ok") and r["ranks"] == 1]
     big = max(done, key=lambda r: r["ndofs"])
-    ok = big["ndofs"] >= 1_000_000 and big["wall"] <= 600 and big["maxrss_gb"] <= 16
+    gb = big["maxrss_gb"] * 1024 ** 3 / 1e9          # getrusage's maxrss is KiB: maxrss_gb is GiB
+    ok = big["ndofs"] >= 1_000_000 and big["wall"] <= 600 and gb <= 16
     amg = max((r for r in done if r["solver"] == "amg"), key=lambda r: r["ndofs"], default=None)
     F = L.get("fits", {})
     proj = "; ".join(f"{k}: {f['cpu_at_target'] / 60:.0f} min CPU (at its largest run's CPU per DOF "
-                     f"{f.get('cpu_at_target_linear', float('nan')) / 60:.0f}), {f['memory_gb_at_target']:.0f} GB"
+                     f"{f.get('cpu_at_target_linear', float('nan')) / 60:.0f}), {f['memory_gb_at_target']:.0f} GiB"
                      for k, f in F.items())
     return (f"| largest solid: ≥ 1 000 000 DOFs at one speed in ≤ 10 min and ≤ 16 GB | largest run "
             f"(`bench/solid3d_large.py`, {L['case']}): {big['ndofs']:,} DOFs with {big['solver']} in "
-            f"{big['wall'] / 60:.1f} min wall ({big['cpu'] / 60:.1f} min CPU), {big['maxrss_gb']:.1f} GB"
+            f"{big['wall'] / 60:.1f} min wall ({big['cpu'] / 60:.1f} min CPU), {big['maxrss_gb']:.2f} GiB ({gb:.1f} GB)"
             + (f"; the AMG path's largest {amg['ndofs']:,} DOFs in {amg['wall'] / 60:.1f} min wall" if amg else "")
             + f" | {verdict(ok)} | "
             + (f"measured: equilibrium {big['seconds']['equilibrium']:.0f} s ({big['newton']} Newton it.), operators "
