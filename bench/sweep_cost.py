@@ -22,7 +22,6 @@ its whole-CSV rewrite): what the checkpoints save.
 import argparse
 import json
 import os
-import platform
 import subprocess
 import sys
 import tempfile
@@ -31,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from machine import cpu_name                                         # bench/machine.py
+from machine import busy_since_boot, conditions, others_share      # bench/machine.py
 
 from rotblade.examples import paper_scene, rotblade_command, mpi_env, write_toml
 
@@ -75,7 +74,7 @@ def main(argv=None):
     ap.add_argument("--repeats", type=int, default=3, help="best of N runs per size")
     ap.add_argument("--compare", action="store_true", help="also with a checkpoint after every speed")
     args = ap.parse_args(argv)
-    load0 = os.getloadavg()
+    load0, mark = os.getloadavg(), busy_since_boot()
     best = {}
     with tempfile.TemporaryDirectory() as d:
         for k in range(args.repeats):
@@ -91,13 +90,9 @@ def main(argv=None):
                 print(f"every speed checkpointed: {n:6d} speeds: {1e3 * best[n]['every']:7.2f} ms/speed", flush=True)
     load1 = os.getloadavg()
     rows = [best[n] for n in args.speeds]
-    quiet = max(load0[0], load1[0]) < 0.5
     base = rows[0]["per_speed"]
     cmp_head, cmp_sep = (" every speed checkpointed [ms] |", "---|") if args.compare else ("", "")
-    lines = [f"Machine: {platform.platform()}, {cpu_name()}, {os.cpu_count()} cores, Python "
-             f"{platform.python_version()}. 1-min load {load0[0]:.2f} before, {load1[0]:.2f} after: "
-             + ("quiet." if quiet else "not quiet (other jobs were running; times are upper bounds)."),
-             "",
+    lines = [f"Conditions: {conditions(load0[0], load1[0], others_share(mark))}", "",
              f"| speeds | process [s] | sweep [s] | per speed [ms] | solving [ms] | the rest [ms] | "
              f"per speed / {rows[0]['speeds']} speeds |" + cmp_head,
              "|---|---|---|---|---|---|---|" + cmp_sep]
@@ -105,13 +100,16 @@ def main(argv=None):
         lines.append(f"| {r['speeds']} | {r['wall']:.2f} | {r['sweep']:.2f} | {1e3 * r['per_speed']:.2f} | "
                      f"{1e3 * r['solve_per_speed']:.2f} | {1e3 * r['rest_per_speed']:.2f} | "
                      f"{r['per_speed'] / base:.2f} |" + (f" {1e3 * r['every']:.2f} |" if args.compare else ""))
-    worst = max(abs(r["per_speed"] / base - 1.0) for r in rows)
+    worst = max(r["per_speed"] / base - 1.0 for r in rows)          # growth: a shorter time per speed is not
     rest = max(r["rest_per_speed"] for r in rows)
     lines += ["", f"GEBT resolution 4, degree 3 (72 DOFs), 6 modes, `rotblade run --quiet`, one BLAS thread, "
               f"best of {args.repeats}; sweep = results.json `wall_seconds` less the model's set-up; solving = "
               f"the speeds' own `seconds.total`; the rest = writing the results, tracking, bookkeeping.  "
-              f"Time per speed within {100 * worst:.0f} % of the {rows[0]['speeds']}-speed sweep's: "
-              + ("linear within 20 %." if worst <= 0.2 else "NOT linear within 20 %.")
+              + (f"The time per speed grows by at most {100 * worst:.0f} % over the {rows[0]['speeds']}-speed "
+                 "sweep's" if worst > 0 else f"The time per speed falls from the {rows[0]['speeds']}-speed sweep's "
+                 f"{1e3 * base:.2f} ms to {1e3 * min(r['per_speed'] for r in rows):.2f} ms (a sweep's fixed costs, "
+                 "the first speed from rest and the first writes, spread over more speeds)")
+              + (": linear within 20 %." if worst <= 0.2 else ": NOT linear within 20 %.")
               + f"  The rest is at most {1e3 * rest:.2f} ms per speed."
               + (" *Every speed checkpointed*: the same sweep with results.json and the signatures "
                  "rewritten after each speed (the old way, less its whole-CSV rewrite)." if args.compare else "")
