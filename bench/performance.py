@@ -366,6 +366,21 @@ def idle_text(w):
             "a single call between two of pyBModes' pays for the machine's wake, which a sweep does not")
 
 
+#: a row whose yardstick readings (before and after it) differ by more than this factor was measured while the
+#: machine's own speed changed: its split between two measurements taken at different moments is not reliable
+DRIFT_LIMIT = 1.25
+
+
+def drift_note(row):
+    """A caution for a row whose yardstick drifted past DRIFT_LIMIT, or nothing."""
+    ys = row.get("yardstick_ms") or []
+    if len(ys) < 2 or max(ys) / min(ys) <= DRIFT_LIMIT:
+        return ""
+    return (f"; the yardstick read {min(ys):.2f}–{max(ys):.2f} ms around this row ({max(ys) / min(ys):.2f} ×): the "
+            "machine's speed changed meanwhile, so the split between the CLI runs and the in-process computation, "
+            "measured at different moments, is not reliable")
+
+
 def verdict(ok):
     return "**met**" if ok else "**not met**"
 
@@ -458,7 +473,7 @@ def page(P, R):
             f"{T['cli_median']:.2f} s (medians of {len(T['cli'])} runs; the computation alone "
             f"{T['inprocess']['cpu']:.2f} s CPU, in this process) | {verdict(T['cpu_median'] <= 0.5)} | " + "; ".join(
                 f"{k} {v['seconds']:.2f} s" for k, v in worst) + f" (CPU); start-up, imports and the files ≈ "
-            f"{max(T['cpu_median'] - T['inprocess']['cpu'], 0):.2f} s CPU (table below) |")
+            f"{max(T['cpu_median'] - T['inprocess']['cpu'], 0):.2f} s CPU (table below)" + drift_note(T) + " |")
     # 4. solid one speed / EPS
     if "solid" in R:
         S = R["solid"]["cost"]
