@@ -154,7 +154,7 @@ def skew_form(K, G, M):
 def _solve_gyroscopic(K, G, M, n_modes):
     """The n_modes lowest pairs of the scaled gyroscopic pencil through the Hermitian iT (module doc)."""
     n = K.shape[0]
-    n_modes = n if n_modes is None else n_modes
+    n_modes = n if n_modes is None else min(n_modes, n)      # n pairs at most: solvers.eigen says if short
     LK, T = skew_form(K, G, M)
     theta, Z = skew_pairs(T, n_modes)
     if not np.all(theta > 0):

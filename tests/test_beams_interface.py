@@ -263,6 +263,19 @@ def test_gyroscopic_cluster_of_equal_frequencies(nmodes):
     assert sol.backward_errors.max() < 1e-16
 
 
+def test_more_modes_than_the_gyroscopic_pencil_has_is_an_error_not_a_crash():
+    """The rotating-frame oscillator (2 DOFs, 2 pairs) asked for 3 modes: the structured solve delivers its 2
+    and solve_modes says it delivered 2 of 3 (an EigenSolveError, which a study records for the speed)."""
+    from rotblade.solvers.eigen import EigenSolveError, solve_modes
+    k, Om = 9.0, 0.5
+    K = (k - Om ** 2) * np.eye(2)
+    G = 2 * Om * np.array([[0.0, -1.0], [1.0, 0.0]])
+    sol = solve_quadratic(K, G, np.eye(2), 3, method="gyroscopic")
+    np.testing.assert_allclose(sol.frequencies, [3.0 - Om, 3.0 + Om], rtol=1e-15)
+    with pytest.raises(EigenSolveError, match="delivered 2 of 3"):
+        solve_modes(K, np.eye(2), G, nmodes=3)
+
+
 def test_gyroscopic_form_refuses_an_unstable_state():
     """K indefinite (the rotating-frame oscillator past Ω² = k: a divergence) or G not skew: the
     structured solve says so and the study's dense path falls back to the general QZ."""
