@@ -49,6 +49,7 @@ ROOT = HERE.parent
 sys.path.insert(0, str(HERE))
 import peers                                                         # noqa: E402
 from machine import busy_since_boot, conditions, others_share      # noqa: E402  (bench/machine.py)
+from solid3d_large import meets_million_target, peak_gb              # noqa: E402  (its page's verdict)
 
 QUIET_YARDSTICK_MS = 3.0      # pyBModes 10 el., one speed, on the quiet machine of the issue's table (commit 11cc754)
 SKIP_SECONDS = 180            # a row whose work takes longer (on a quiet machine) is not run: the largest solid
@@ -337,8 +338,7 @@ def large_row(L):
     """The largest-solid row from bench/solid3d_large.py's JSON (docs/results/solid3d_large.json)."""
     done = [r for r in L["rows"] if r.get("ok") and r["ranks"] == 1]
     big = max(done, key=lambda r: r["ndofs"])
-    gb = big["maxrss_gb"] * 1024 ** 3 / 1e9          # getrusage's maxrss is KiB: maxrss_gb is GiB
-    ok = big["ndofs"] >= 1_000_000 and big["wall"] <= 600 and gb <= 16
+    gb, ok = peak_gb(big), meets_million_target(big)
     amg = max((r for r in done if r["solver"] == "amg"), key=lambda r: r["ndofs"], default=None)
     F = L.get("fits", {})
     proj = "; ".join(f"{k}: {f['cpu_at_target'] / 60:.0f} min CPU (at its largest run's CPU per DOF "

@@ -41,6 +41,16 @@ CASES = [((20, 2, 1), ("direct",)), ((40, 2, 1), ("direct",)), ((80, 4, 1), ("di
 SPEEDUP = [((160, 8, 2), "direct"), ((20, 2, 1), "amg")]
 
 
+def peak_gb(row):
+    """A row's peak memory in GB of 10⁹ bytes, the issue's unit (its maxrss_gb is getrusage's KiB / 1024², GiB)."""
+    return row["maxrss_gb"] * 1024 ** 3 / 1e9
+
+
+def meets_million_target(row):
+    """Issue 13's largest-solid target: at least 1 000 000 DOFs at one speed in ≤ 10 min and ≤ 16 GB."""
+    return row["ndofs"] >= 1_000_000 and row["wall"] <= 600 and peak_gb(row) <= 16
+
+
 def ndofs(res, degree=DEGREE):
     nx, ny, nz = res
     return 3 * (degree * nx + 1) * (degree * ny + 1) * (degree * nz + 1)
@@ -166,8 +176,7 @@ def page(doc):
     million = [r for r in rows if r.get("ok") and r["ndofs"] >= 1_000_000]
     for r in million:
         s = r["seconds"]
-        gb = r["maxrss_gb"] * 1024 ** 3 / 1e9          # maxrss is KiB: the target's GB are 10⁹ bytes
-        met = r["wall"] <= 600 and gb <= 16
+        gb, met = peak_gb(r), meets_million_target(r)
         lines.append(f"**{r['ndofs']:,} DOFs, measured** ({'×'.join(map(str, r['resolution']))}, {r['solver']}, "
                      f"{r['ranks']} rank{'s' if r['ranks'] > 1 else ''}"
                      + (f"; {r['conditions']}" if r.get("conditions") else "") + f"): wall {r['wall']:.0f} s "
