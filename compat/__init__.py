@@ -172,6 +172,33 @@ def petsc_vec(f):
     return x.petsc_vec if hasattr(x, "petsc_vec") else f.vector
 
 
+#: the number of digits of every UFL Constant's count (constant): see _constant_counts_of_one_length
+CONSTANT_COUNT_DIGITS = 9
+
+
+def _constant_counts_of_one_length():
+    """Move UFL's global Constant counter to CONSTANT_COUNT_DIGITS digits, once.
+
+    Why: UFL sorts the operands of a sum or product (ufl.sorting.cmp_expr) and orders two Constants by
+    their repr, which ends in the Constant's global count — as strings, so "…, 9)" sorts after "…, 10)".
+    A model's form then came out in another operand order, hence with another signature, whenever its
+    Constants' counts crossed a power of ten differently: the same scene's second model in one process
+    (a sweep of resolutions, `--accuracy`, a batch, the tests) compiled its forms again, 60 s for the
+    twisted plate's tangent, and filled the JIT cache with copies.  With counts of one length the string
+    order is the creation order, the same in every build.  (UFL 2022 keeps the counter in
+    Constant._globalcount, UFL 2024 in Constant._counter, an itertools.count.)"""
+    import itertools
+    start = 10 ** (CONSTANT_COUNT_DIGITS - 1)
+    if hasattr(ufl.Constant, "_globalcount"):
+        ufl.Constant._globalcount = max(ufl.Constant._globalcount, start)
+    else:
+        counter = getattr(ufl.Constant, "_counter", None)
+        ufl.Constant._counter = itertools.count(max(next(counter) if counter is not None else 0, start))
+
+
+_constant_counts_of_one_length()
+
+
 def constant(mesh, value):
     """A dolfinx Constant (scalar or array) of PETSc's scalar type."""
     return dolfinx.fem.Constant(mesh, np.asarray(value, dtype=PETSc.ScalarType))

@@ -72,6 +72,23 @@ def test_only_a_twisted_blade_gets_the_curved_reference():
         assert build(sc.models[0], sc, MPI.COMM_WORLD).curved is curved
 
 
+def test_the_same_scene_built_again_has_the_same_forms():
+    """The JIT cache is keyed on the forms' signatures, so a scene's model built a second time in the same
+    process must give the same ones, however many Constants were made in between.  UFL orders a sum's
+    operands by the repr of their Constants, which holds their global count as a string
+    (compat._constant_counts_of_one_length): before the counts were of one length, the twisted plate's
+    second build in a process (the sweep of meshes below, `--accuracy`, a batch) came out with other
+    residual and tangent signatures and compiled them again, about 60 s for the tangent."""
+    signatures = []
+    for extra in (0, 7, 93):            # Constants made in between, as other models would
+        sc = _scene("plate", (4, 1), 30.0, 6.0)
+        model = build(sc.models[0], sc, MPI.COMM_WORLD)
+        signatures.append({k: model._ufl[k].signature() for k in ("residual", "tangent", "mass", "gyroscopic")})
+        for _ in range(extra):
+            compat.constant(model.mesh, 0.0)
+    assert signatures[1] == signatures[0] and signatures[2] == signatures[0]
+
+
 def test_the_twisted_reference_has_the_helicoids_area():
     """∫ j₀ dA over the parameter mesh = the area of the tapered helicoid, ∫∫ √(1 + y²θ′²) dy dx over
     |y| ≤ w(x)/2 (scipy's dblquad), θ′ = (π/2)/L, and its excess over the flat mid-surface's area
