@@ -118,6 +118,22 @@ def fits(rows, target=1_000_000):
     return out
 
 
+def load_verdict(doc):
+    """The conditions' verdict, quiet or loaded (bench/machine.py's `quiet`): from the other processes' share of
+    the cores where the run measured it, else from the 1-minute loads its conditions record."""
+    import re
+    from machine import quiet
+    if "others_share" in doc:
+        q = quiet(doc["load_before"], doc["load_after"], doc["others_share"])
+    else:
+        m = re.search(r"1-min load ([0-9.]+) before, ([0-9.]+) after", doc["conditions"])
+        if not m:
+            return ""
+        q = quiet(float(m[1]), float(m[2]))
+    return ("  **Quiet machine.**" if q else
+            "  **Loaded machine** (other jobs shared the 2 cores): absolute times are upper bounds.")
+
+
 def page(doc):
     rows = doc["rows"]
     direct = {tuple(r["resolution"]): r for r in rows if r["solver"] == "direct" and r.get("ok") and r["ranks"] == 1}
@@ -125,7 +141,7 @@ def page(doc):
              f"Conditions: {doc['conditions']}.  `bench/solid3d_large.py`: the paper's blade, Q{DEGREE} hexahedra, "
              "one speed at ω0 from rest (nonlinear equilibrium), Coriolis off (EPS GHEP, shift-and-invert about 0, "
              "6 modes), each case in a process of its own; time and memory summed over the ranks "
-             "(getrusage maxrss); one BLAS thread.  **Loaded machine**: absolute times are upper bounds.", "",
+             "(getrusage maxrss); one BLAS thread." + load_verdict(doc), "",
              "| mesh | DOFs | solver | ranks | wall [s] | CPU [s] | peak memory [GiB] | CPU µs / DOF | memory KiB / DOF | "
              "Newton it. | flap 1 [rad/s] | vs MUMPS |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
@@ -229,8 +245,9 @@ def main(argv=None):
         return 0
     cases = ([(tuple(int(v) for v in c.split(":")[0].split("x")), c.split(":")[1]) for c in args.cases]
              if args.cases is not None else [(res, s) for res, solvers in CASES for s in solvers])
+    from machine import busy_since_boot, others_share
     rows = []
-    load0 = os.getloadavg()[0]
+    load0, mark = os.getloadavg()[0], busy_since_boot()
     for res, solver in cases:
         r = run(res, solver, args.bound)
         print(json.dumps({k: v for k, v in r.items() if k != "seconds"}), flush=True)
@@ -241,9 +258,11 @@ def main(argv=None):
                 r = run(res, solver, args.bound, ranks=n)
                 print(json.dumps({k: v for k, v in r.items() if k != "seconds"}), flush=True)
                 rows.append(r)
+    load1, others = os.getloadavg()[0], others_share(mark)
     doc = {"conditions": f"{platform.platform()}, {os.cpu_count()} cores, 1-min load {load0:.1f} before, "
-                         f"{os.getloadavg()[0]:.1f} after", "case": f"paper blade Q{DEGREE}, EPS (Coriolis off)",
-           "rows": rows}
+                         f"{load1:.1f} after, other processes {100 * others:.1f} % of the cores",
+           "load_before": load0, "load_after": load1, "others_share": others,
+           "case": f"paper blade Q{DEGREE}, EPS (Coriolis off)", "rows": rows}
     doc["fits"] = fits(rows)
     prev = out / "solid3d_large.json"
     if prev.exists():
