@@ -75,8 +75,15 @@ def measure(spec):
     from rotblade.scene import parse
     from rotblade.study import modes_at
     sc = parse(raw_scene(spec["type"], spec["resolution"], spec.get("degree"), spec["twist"]))
+    if isinstance(spec["resolution"], list):
+        # the FEM types' forms compiled (FFCx JIT, or read from its cache) on a mesh of 8 cells along the span
+        # first: the compiled kernels depend on the forms and the degree, not on the mesh, so the timed runs
+        # below never include a compilation, whether the JIT cache is warm or not
+        small = parse(raw_scene(spec["type"], [8] + [1] * (len(spec["resolution"]) - 1), spec.get("degree"),
+                                spec["twist"]))
+        modes_at(build(small.models[0], small, MPI.COMM_WORLD), list(small.rotation.speeds), N + 2)
     best, runs = None, 0
-    while runs < 2 and (best is None or best < 10.0):   # a long run is timed once (JIT in its first)
+    while runs < 2 and (best is None or best < 10.0):   # a long run is timed once
         t0 = time.perf_counter()               # the model's set-up counts (GEBT: its sections' properties)
         model = build(sc.models[0], sc, MPI.COMM_WORLD)
         out = [sorted(modes_at(model, w, N + 2), key=lambda m: m.frequency_rad_s) for w in sc.rotation.speeds]
@@ -160,8 +167,8 @@ def main(argv=None):
              f"the 3D solid {ref_lbl} of the same blade; the GEBT and ANCF rows marked \"no twist\" are on "
              f"the same blade without twist (the ANCF types take taper only), against the solid {ref_lbl} of "
              f"that blade.  Time: setting the model up (mesh; GEBT: its sections' properties) and both speeds, "
-             f"each case in a fresh process, best of two where the first took < 10 s (the first then "
-             f"includes JIT); {machine}.  Whole bench {total:.0f} s"
+             f"each case in a fresh process, best of two where the first took < 10 s, the FEM types' forms compiled "
+             f"beforehand on an 8-cell mesh of the same case (no JIT in the times); {machine}.  Whole bench {total:.0f} s"
              + (f" ({doc['cached']} cases read back from an earlier run's --cache)" if doc["cached"] else "")
              + (f"; failed (not in the table): {', '.join(failed)}" if failed else "") + ".  "
              "From `bench/accuracy_tapered.py`.", ""]
