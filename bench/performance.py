@@ -123,6 +123,43 @@ def run_cli(args, timeout, env=None):
     return wall, cpu
 
 
+#: a child that runs `rotblade ARGV` in itself and prints, as JSON, the third-party modules it holds at the end
+#: (every module loaded from outside the standard library and rotblade)
+_LIBRARY_MODULES = r"""
+import json, sys, sysconfig
+from rotblade.cli import main
+try:
+    main(sys.argv[1:])
+except SystemExit:
+    pass
+std = (sysconfig.get_paths()["stdlib"], sysconfig.get_paths()["platstdlib"])
+names = sorted(n for n, m in list(sys.modules.items())
+               if n.split(".")[0] != "rotblade" and not n.startswith("_") and getattr(m, "__file__", None)
+               and not str(m.__file__).startswith(std) and ("-packages" in str(m.__file__)))
+print(json.dumps(names))
+"""
+
+
+def library_modules(args, timeout):
+    """The third-party modules a `rotblade ARGS` process loads (the command run once, in a child)."""
+    from rotblade.examples import mpi_env
+    r = subprocess.run([sys.executable, "-c", _LIBRARY_MODULES] + list(args), capture_output=True, text=True,
+                       env=mpi_env(), timeout=timeout)
+    if r.returncode != 0:
+        raise RuntimeError(f"listing the modules of rotblade {' '.join(args)} failed: {r.stderr.strip()[-400:]}")
+    return json.loads(r.stdout.strip().splitlines()[-1])
+
+
+def library_floor(modules, timeout):
+    """CPU seconds of a process of the same interpreter that only imports `modules` (MPI and PETSc start
+    with their modules): what any process of rotblade's pays before its first line of work."""
+    from rotblade.examples import mpi_env
+    c0 = children_cpu()
+    subprocess.run([sys.executable, "-c", "import importlib, sys\nfor n in sys.argv[1:]: importlib.import_module(n)"]
+                   + list(modules), check=True, env=mpi_env(), timeout=timeout)
+    return children_cpu() - c0
+
+
 def tables_inprocess():
     """`rotblade tables`' computation in this process: total and per model [s], labels' share."""
     from mpi4py import MPI
@@ -381,6 +418,19 @@ def drift_note(row):
             "measured at different moments, is not reliable")
 
 
+def tables_floor_text(T):
+    """What the libraries alone cost of `rotblade tables`' CPU time, and what the target leaves rotblade."""
+    if "floor_median" not in T:                 # a performance.json of before the floor was measured
+        return (f"; start-up, imports and the files ≈ {max(T['cpu_median'] - T['inprocess']['cpu'], 0):.2f} s CPU "
+                "(the CLI's time less the in-process computation)")
+    return (f"; **the libraries alone take {T['floor_median']:.2f} s CPU** (a process of the same interpreter that "
+            f"only imports the third-party modules the command loads — {', '.join(T['libraries'])}; MPI and PETSc "
+            f"start with them — run beside each CLI run: {', '.join(f'{x:.2f}' for x in T['floor'])} s), so the "
+            f"target leaves {max(0.5 - T['floor_median'], 0):.2f} s for rotblade: its imports, 56 speeds of six "
+            f"models and the files take {T['own_median']:.2f} s (each run's CPU time less its neighbour's floor, "
+            "median)")
+
+
 def verdict(ok):
     return "**met**" if ok else "**not met**"
 
@@ -472,8 +522,8 @@ def page(P, R):
             f"| `rotblade tables` (174 cells) ≤ 0.5 s | the process's CPU time **{T['cpu_median']:.2f} s**, wall "
             f"{T['cli_median']:.2f} s (medians of {len(T['cli'])} runs; the computation alone "
             f"{T['inprocess']['cpu']:.2f} s CPU, in this process) | {verdict(T['cpu_median'] <= 0.5)} | " + "; ".join(
-                f"{k} {v['seconds']:.2f} s" for k, v in worst) + f" (CPU); start-up, imports and the files ≈ "
-            f"{max(T['cpu_median'] - T['inprocess']['cpu'], 0):.2f} s CPU (table below)" + drift_note(T) + " |")
+                f"{k} {v['seconds']:.2f} s" for k, v in worst) + " (CPU; table below)" + tables_floor_text(T)
+            + drift_note(T) + " |")
     # 4. solid one speed / EPS
     if "solid" in R:
         S = R["solid"]["cost"]
@@ -658,11 +708,19 @@ def main(argv=None):
         try:
             if "tables" not in args.skip:
                 def tables():
-                    runs = [run_cli(["tables", "--out", str(Path(d) / "tables")], WALL_BOUND)
-                            for _ in range(args.tables_runs)]
+                    command = ["tables", "--out", str(Path(d) / "tables")]
+                    modules = library_modules(command + ["--quiet"], WALL_BOUND)
+                    runs, floor = [], []
+                    for _ in range(args.tables_runs):      # each CLI run beside a process that only imports
+                        floor.append(library_floor(modules, WALL_BOUND))
+                        runs.append(run_cli(command, WALL_BOUND))
                     cli, cpu = [w for w, _ in runs], [c for _, c in runs]
+                    own = [c - f for c, f in zip(cpu, floor)]
                     return {"cli": cli, "cli_median": float(np.median(cli)), "cpu": cpu,
-                            "cpu_median": float(np.median(cpu)), "inprocess": tables_inprocess()}
+                            "cpu_median": float(np.median(cpu)), "floor": floor,
+                            "floor_median": float(np.median(floor)), "own_median": float(np.median(own)),
+                            "libraries": sorted({m.split(".")[0] for m in modules}),
+                            "inprocess": tables_inprocess()}
 
                 def tables_row():
                     out, ys = bracket(stick, tables)
