@@ -224,6 +224,59 @@ def solid_pair(timeout):
     return {"cost": solid_cost(timeout), "unshared": solid_cost(timeout, UNSHARED), "yardstick_ms": []}
 
 
+#: PETSc's events of the kernels whose time a speed of the solid cannot do without (its factorisations and
+#: triangular solves, MUMPS LDLᵀ or LU); the assemblies are timed by kernel_units
+KERNEL_EVENTS = {"numeric factorisation": ("MatCholFctrNum", "MatLUFactorNum"),
+                 "symbolic factorisation": ("MatCholFctrSym", "MatLUFactorSym"), "triangular solve": ("MatSolve",)}
+#: the model's assemblies per speed whose unit time kernel_units measures (models/fem.py counts them: `assembled`)
+KERNEL_FORMS = ("tangent", "residual", "stiffness_quadratic")
+
+
+def kernel_marks(model):
+    """The counts and seconds so far of KERNEL_EVENTS (PETSc's log, begun) and the model's assembly counts."""
+    from petsc4py import PETSc
+    marks = {}
+    for kind, names in KERNEL_EVENTS.items():
+        infos = [PETSc.Log.Event(n).getPerfInfo() for n in names]
+        marks[kind] = (sum(i["count"] for i in infos), sum(i["time"] for i in infos))
+    for name in KERNEL_FORMS:
+        marks[name] = (model.assembled.get(name, 0), 0.0)
+    return marks
+
+
+def kernel_counts(a, b, cpu_share=1.0):
+    """{kind: [count, seconds]} between two kernel_marks (seconds 0 for the assemblies: see kernel_units); PETSc's
+    wall seconds × `cpu_share`, the CPU/wall ratio of the measurement they belong to."""
+    return {k: [b[k][0] - a[k][0], (b[k][1] - a[k][1]) * cpu_share] for k in a}
+
+
+def kernel_units(model, repeats=5):
+    """The CPU seconds of one assembly of each KERNEL_FORMS at the model's current state (median of
+    `repeats`): the tangent into the model's own matrix, the residual, vᵀKv of a vector."""
+    A, b = model.create_matrix(), model.create_vector()
+    v = b.duplicate()
+    v.setRandom()
+    calls = {"tangent": lambda: model.J(model.x, A), "residual": lambda: model.F(model.x, b),
+             "stiffness_quadratic": lambda: model.stiffness_quadratic(v)}
+    units = {}
+    for name, call in calls.items():
+        ts = []
+        for _ in range(repeats):
+            c0 = time.process_time()
+            call()
+            ts.append(time.process_time() - c0)
+        units[name] = float(np.median(ts))
+    b.destroy(), v.destroy()
+    return units
+
+
+def kernel_floor(counts, units):
+    """(seconds, {kind: [count, seconds]}): the time of a speed's kernels alone — its factorisations and solves as
+    PETSc timed them, its assemblies at their unit times."""
+    parts = {k: [c, t if k not in units else c * units[k]] for k, (c, t) in counts.items() if c}
+    return sum(t for _, t in parts.values()), parts
+
+
 def solid_measure(repeats=3):
     """The solid Q2 80×4×1 (the demo's): one speed at ω0 from rest, its parts, and one EPS GHEP
     shift-invert solve for 6 modes on its K and M, in turn, `repeats` times; then the scene's sweep of
@@ -247,24 +300,30 @@ def solid_measure(repeats=3):
     omega = peers.OMEGA0
 
     def eps():
+        """(CPU seconds, its kernels) of the EPS solve on the model's K and M."""
         K, _, M = m.operators(omega)
-        c0 = time.process_time()
+        k0, c0, t0 = kernel_marks(m), time.process_time(), time.perf_counter()
         solve_modes(K, M, None, nmodes=6, refine=False, options=m.eigen_options)
-        return time.process_time() - c0
+        cpu, wall = time.process_time() - c0, time.perf_counter() - t0
+        return cpu, kernel_counts(k0, kernel_marks(m), cpu / wall)
 
-    speed, parts, ref, lus, newton = [], [], [], [], []
+    speed, parts, ref, lus, newton, kernels = [], [], [], [], [], []
     for _ in range(repeats):
         m.reset()
         solver = SpeedSolver(m, 6)      # a new one each time: from rest, with no factorisation to start from
-        c0, t0, n0 = time.process_time(), time.perf_counter(), lu_count()
+        c0, t0, n0, k0 = time.process_time(), time.perf_counter(), lu_count(), kernel_marks(m)
         res = solver.solve(omega, None)
         cpu, wall = time.process_time() - c0, time.perf_counter() - t0
+        kernels.append(kernel_counts(k0, kernel_marks(m), cpu / wall))
         lus.append(lu_count() - n0)
         newton.append(res.equilibrium["iterations"])
         solver.close()
         speed.append(cpu)
         parts.append({k: v / wall * cpu for k, v in res.seconds.items()})
-        ref.append(eps())
+        cpu_eps, k_eps = eps()
+        ref.append(cpu_eps)
+        kernels[-1] = {"speed": kernels[-1], "eps": k_eps}
+    units = kernel_units(m)             # at the equilibrium at ω0, where the last speed left the model
     # the default sweep (the demo scene's solid alone), CPU time per speed from the study's callback, each
     # speed > 0 paired with an independent EPS solve on its own K (a copy) and M, timed right after it
     # (the VM's speed drifts by up to 1.5× within a run: a pair shares the moment, so the ratio is per speed)
@@ -272,14 +331,21 @@ def solid_measure(repeats=3):
     raw["model"] = [x for x in raw["model"] if x["type"] == "solid3d"]
     marks, lu_marks, paired = [time.process_time()], [lu_count()], {}
     M = m.operators(omega)[2]          # constant: the same mass matrix as the study's model (same mesh)
+    sweep_kernels, last = {}, [None, 0.0, 0.0]   # speed index → its kernels; marks after the previous speed's reference
 
     def reference(model, name, index, omega, modes):
+        # called after each speed's solve: the kernels since the previous call are this speed's own
+        before = kernel_marks(model)
+        if last[0] is not None:
+            share = (time.process_time() - last[1]) / (time.perf_counter() - last[2])
+            sweep_kernels[index] = kernel_counts(last[0], before, share)
         if omega > 0:
             K = model.create_matrix().copy()    # the speed's converged K (its own Mat untouched: its LU is shared)
             c0 = time.process_time()
             solve_modes(K, M, None, nmodes=6, refine=False, options=m.eigen_options)
             paired[index] = time.process_time() - c0
             K.destroy()
+        last[:] = [kernel_marks(model), time.process_time(), time.perf_counter()]
 
     def done(st):
         marks.append(time.process_time())
@@ -305,6 +371,7 @@ def solid_measure(repeats=3):
             "sweep_ratio_range": [float(ratios.min()), float(ratios.max())],
             "sweep_parts": {k: med([p[k] for p in shares]) for k in shares[0]},
             "lu_from_rest": lus, "newton_from_rest": newton, "sweep_lu": sweep_lus, "sweep_newton": sweep_newton,
+            "kernel_units": units, "kernels_from_rest": kernels, "sweep_kernels": sweep_kernels,
             "petsc_options": os.environ.get("PETSC_OPTIONS", "")}
 
 
@@ -431,6 +498,45 @@ def tables_floor_text(T):
             "median)")
 
 
+def kernel_text(counts, units):
+    """"2 numeric factorisation 0.14 s, …": a speed's kernels (kernel_floor) in words."""
+    total, parts = kernel_floor(counts, units)
+    return total, ", ".join(f"{c} × {k.replace('_', ' ')} {t:.3f} s" for k, (c, t) in parts.items())
+
+
+def solid_floor_text(S, sweep=False):
+    """The kernels-alone floor of the solid's speed from rest (or, `sweep`, of a speed of the sweep) against
+    the EPS reference, from the PETSc log and the assemblies' unit times of bench/performance.py --solid."""
+    if "kernel_units" not in S:
+        return ""
+    units = S["kernel_units"]
+    if not sweep:
+        runs = sorted(S["kernels_from_rest"], key=lambda r: kernel_floor(r["speed"], units)[0])
+        mid = runs[len(runs) // 2]
+        total, words = kernel_text(mid["speed"], units)
+        eps, eps_words = kernel_text(mid["eps"], units)
+        return (f"; **the flow's kernels alone take {total:.2f} s = {total / S['eps_reference']:.2f} EPS solves** "
+                f"({words}; the EPS solve's own: {eps_words}, {eps:.2f} s of its {S['eps_reference']:.2f} s)"
+                + floor_verdict(total / S["eps_reference"], S["ratio"], 2.0)
+                + "; its two factorisations are the fewest a direct flow with an exact shift-and-invert can have: "
+                  "one for the Newton from rest, one of K at the equilibrium")
+    kernels = {int(i): k for i, k in S["sweep_kernels"].items() if int(i) > 0}     # the speeds > 0 (JSON: str keys)
+    floors = {i: kernel_floor(k, units)[0] for i, k in kernels.items()}
+    ratio = float(np.median([f / S["sweep_eps_reference"] for f in floors.values()]))
+    mid = sorted(floors, key=floors.get)[len(floors) // 2]
+    total, words = kernel_text(kernels[mid], units)
+    return (f"; **a speed's kernels alone take {ratio:.2f} EPS solves** (median over the speeds; the median speed: "
+            f"{words}, {total:.2f} s)" + floor_verdict(ratio, S["sweep_ratio"], 1.3))
+
+
+def floor_verdict(floor, measured, target):
+    """What a kernels-alone floor (in EPS solves) says of a target: below the floor, or how much it leaves."""
+    if floor >= target:
+        return f": the target {target:g} is below this floor, so no removal of glue can meet it"
+    return (f": the target {target:g} leaves {target - floor:.2f} EPS solves for everything else (Python, vector "
+            f"operations, labels, strain), which takes {measured - floor:.2f} today")
+
+
 def verdict(ok):
     return "**met**" if ok else "**not met**"
 
@@ -542,7 +648,8 @@ def page(P, R):
             f"solves, the modes (PEP + refinement) {S['eigen'] / S['eps_reference']:.2f} (medians of 3, each speed "
             "next to its EPS solve, one process)"
             + (f"; {lu_rest} in all ({int(np.median(S['newton_from_rest']))} Newton it. on the LU of the tangent at "
-               "rest, matrix-free operator, GMRES; one LU of K at the equilibrium for the ST)" if lu_rest else "") + " |")
+               "rest, matrix-free operator, GMRES; one LU of K at the equilibrium for the ST)" if lu_rest else "")
+            + solid_floor_text(S) + " |")
         sweep_lu = (f"; numeric LUs per speed {S['sweep_lu']}, Newton it. {S['sweep_newton']}" if "sweep_lu" in S else "")
         before = (f"; unshared flow, same run: **{U['sweep_ratio']:.2f}** (LUs per speed {U['sweep_lu']})" if U else "")
         lines.append(
@@ -557,7 +664,7 @@ def page(P, R):
             "iterates on the LU of the previous speed's K (the one the ST factored there), so its one LU is that of "
             f"its own K for the ST{sweep_lu}; the first speed (Ω = 0, no equilibrium) "
             f"{S['sweep_first_speed']:.2f} s; each speed paired with an independent EPS solve on a copy of its "
-            "own K, timed right after it in the same process |")
+            "own K, timed right after it in the same process" + solid_floor_text(S, sweep=True) + " |")
     # 5. demo
     if "demo" in R:
         D = R["demo"]
