@@ -225,7 +225,9 @@ def solid_pair(timeout):
 
 
 #: PETSc's events of the kernels whose time a speed of the solid cannot do without (its factorisations and
-#: triangular solves, MUMPS LDLᵀ or LU); the assemblies are timed by kernel_units
+#: triangular solves, MUMPS LDLᵀ or LU); the assemblies are timed by kernel_units.  Not its products with K, G
+#: and M: PETSc's MatMult event also times the spectral transformation's shell operator, whose solves it nests,
+#: so the products alone are not in the log (the floor leaves them out: it is a lower bound)
 KERNEL_EVENTS = {"numeric factorisation": ("MatCholFctrNum", "MatLUFactorNum"),
                  "symbolic factorisation": ("MatCholFctrSym", "MatLUFactorSym"), "triangular solve": ("MatSolve",)}
 #: the model's assemblies per speed whose unit time kernel_units measures (models/fem.py counts them: `assembled`)
@@ -490,12 +492,13 @@ def tables_floor_text(T):
     if "floor_median" not in T:                 # a performance.json of before the floor was measured
         return (f"; start-up, imports and the files ≈ {max(T['cpu_median'] - T['inprocess']['cpu'], 0):.2f} s CPU "
                 "(the CLI's time less the in-process computation)")
-    return (f"; **the libraries alone take {T['floor_median']:.2f} s CPU** (a process of the same interpreter that "
+    return (f"; **the libraries alone take {T['floor_median']:.2f} s CPU**, {at_issue_speed(T['floor_median'], T):.2f} s at "
+            f"the issue's machine speed (a process of the same interpreter that "
             f"only imports the third-party modules the command loads — {', '.join(T['libraries'])}; MPI and PETSc "
             f"start with them — run beside each CLI run: {', '.join(f'{x:.2f}' for x in T['floor'])} s), so the "
-            f"target leaves {max(0.5 - T['floor_median'], 0):.2f} s for rotblade: its imports, 56 speeds of six "
-            f"models and the files take {T['own_median']:.2f} s (each run's CPU time less its neighbour's floor, "
-            "median)")
+            f"target leaves {max(0.5 - at_issue_speed(T['floor_median'], T), 0):.2f} s (at that speed) for rotblade: its "
+            f"imports, 56 speeds of six models and the files take {at_issue_speed(T['own_median'], T):.2f} s at that speed ({T['own_median']:.2f} s "
+            "here: each run's CPU time less its neighbour's floor, median)")
 
 
 def kernel_text(counts, units):
@@ -515,7 +518,8 @@ def solid_floor_text(S, sweep=False):
         mid = runs[len(runs) // 2]
         total, words = kernel_text(mid["speed"], units)
         eps, eps_words = kernel_text(mid["eps"], units)
-        return (f"; **the flow's kernels alone take {total:.2f} s = {total / S['eps_reference']:.2f} EPS solves** "
+        return (f"; **the flow's kernels alone take {total:.2f} s = {total / S['eps_reference']:.2f} EPS solves**, a lower "
+                "bound (its products with K, G, M not counted) "
                 f"({words}; the EPS solve's own: {eps_words}, {eps:.2f} s of its {S['eps_reference']:.2f} s)"
                 + floor_verdict(total / S["eps_reference"], S["ratio"], 2.0)
                 + "; its two factorisations are the fewest a direct flow with an exact shift-and-invert can have: "
@@ -525,7 +529,8 @@ def solid_floor_text(S, sweep=False):
     ratio = float(np.median([f / S["sweep_eps_reference"] for f in floors.values()]))
     mid = sorted(floors, key=floors.get)[len(floors) // 2]
     total, words = kernel_text(kernels[mid], units)
-    return (f"; **a speed's kernels alone take {ratio:.2f} EPS solves** (median over the speeds; the median speed: "
+    return (f"; **a speed's kernels alone take {ratio:.2f} EPS solves**, a lower bound (median over the speeds; "
+            "its products with K, G, M not counted; the median speed: "
             f"{words}, {total:.2f} s)" + floor_verdict(ratio, S["sweep_ratio"], 1.3))
 
 
@@ -535,6 +540,21 @@ def floor_verdict(floor, measured, target):
         return f": the target {target:g} is below this floor, so no removal of glue can meet it"
     return (f": the target {target:g} leaves {target - floor:.2f} EPS solves for everything else (Python, vector "
             f"operations, labels, strain), which takes {measured - floor:.2f} today")
+
+
+def at_issue_speed(seconds, row):
+    """`seconds` measured beside `row`'s yardstick readings, at the speed of the issue's quiet machine (where
+    the yardstick read QUIET_YARDSTICK_MS): a target in seconds was set there, and this machine's own speed
+    drifts by up to 2× within a day with no other process running (its host's load)."""
+    ys = row.get("yardstick_ms") or []
+    return seconds * QUIET_YARDSTICK_MS / float(np.sqrt(np.prod(ys[:2]))) if len(ys) >= 2 else seconds
+
+
+def speed_note(seconds, row):
+    """" (at the issue's machine speed: X s)", the figure the verdict is on."""
+    return (f" (**{at_issue_speed(seconds, row):.2f} s at the issue's machine speed**: × {QUIET_YARDSTICK_MS:g} ms / "
+            f"the yardstick's {float(np.sqrt(np.prod(row['yardstick_ms'][:2]))):.2f} ms around this row)"
+            if len(row.get("yardstick_ms") or []) >= 2 else "")
 
 
 def verdict(ok):
@@ -625,9 +645,10 @@ def page(P, R):
         T = R["tables"]
         worst = sorted(T["inprocess"]["per_model"].items(), key=lambda kv: -kv[1]["seconds"])[:3]
         lines.append(
-            f"| `rotblade tables` (174 cells) ≤ 0.5 s | the process's CPU time **{T['cpu_median']:.2f} s**, wall "
-            f"{T['cli_median']:.2f} s (medians of {len(T['cli'])} runs; the computation alone "
-            f"{T['inprocess']['cpu']:.2f} s CPU, in this process) | {verdict(T['cpu_median'] <= 0.5)} | " + "; ".join(
+            f"| `rotblade tables` (174 cells) ≤ 0.5 s | the process's CPU time **{T['cpu_median']:.2f} s**"
+            f"{speed_note(T['cpu_median'], T)}, wall {T['cli_median']:.2f} s (medians of {len(T['cli'])} runs; the "
+            f"computation alone {T['inprocess']['cpu']:.2f} s CPU, in this process) | "
+            f"{verdict(at_issue_speed(T['cpu_median'], T) <= 0.5)} | " + "; ".join(
                 f"{k} {v['seconds']:.2f} s" for k, v in worst) + " (CPU; table below)" + tables_floor_text(T)
             + drift_note(T) + " |")
     # 4. solid one speed / EPS
@@ -672,10 +693,10 @@ def page(P, R):
         used = sum(v["setup"] + v["total"] for v in D["models"].values())
         lines.append(
             f"| `./do.sh demo`, warm (JIT cached) ≤ 15 s | `rotblade run scenes/maqueda2007.toml --quiet`: "
-            f"CPU time **{D['cpu']:.1f} s**, wall {D['wall']:.1f} s"
+            f"CPU time **{D['cpu']:.1f} s**{speed_note(D['cpu'], D)}, wall {D['wall']:.1f} s"
             + (f" (the median of {len(D['cpu_runs'])} runs: CPU " + ", ".join(f"{c:.1f}" for c in D["cpu_runs"])
                + " s)" if "cpu_runs" in D else "")
-            + f" | {verdict(D['cpu'] <= 15.0)} | " + ", ".join(
+            + f" | {verdict(at_issue_speed(D['cpu'], D) <= 15.0)} | " + ", ".join(
                 f"{k} {v['setup'] + v['total']:.1f} s" for k, v in parts[:3]) + f", the other models "
             f"{sum(v['setup'] + v['total'] for _, v in parts[3:]):.1f} s; start-up, tracking, plots and files "
             f"{D['cpu'] - used:.1f} s (CPU; the models' parts are results.json's wall times × the process's CPU/wall) |")
@@ -718,8 +739,12 @@ def page(P, R):
                  "solve alone (with its backward errors) is "
                  f"{lp['eigen_cpu_ms'] / (0.2 * rows[main]['cpu_ms_median']):.1f} × that budget, and the pipeline "
                  "also measures the strain, which pyBModes does not." if lp is not off else "")
-              + (f"  Targets in seconds are judged on the process's CPU time: on this shared machine the wall time "
-                 f"was {' and '.join(f'{x:.1f}' for x in slow)} × larger ({' and '.join(slow_what)})." if slow else "")]
+              + "  Targets in seconds are judged on the process's CPU time at the issue's machine speed: each "
+                f"row's CPU time × {QUIET_YARDSTICK_MS:g} ms (the yardstick on the quiet machine of the issue's table) / "
+                "the yardstick read around the row, as this VM's speed drifts through the day with no other "
+                "process running (a ratio to a reference measured beside it, as every other row is)."
+              + (f"  On this shared machine the wall time "
+                 f"was {' and '.join(f'{x:.1f}' for x in slow)} × the CPU time ({' and '.join(slow_what)})." if slow else "")]
     # details
     lines += ["", "### GEBT and pyBModes, one speed at ω0 (bench/peers.py's rounds, this run)", "",
               "| what | DOFs | error flap 1/2 [%] | CPU ms | ratio to pyBModes 10 el., CPU | wall ms median "
