@@ -86,18 +86,49 @@ def ufl_vector_element(cell, degree, dim=3, family="Lagrange"):
         return ufl.VectorElement(family, getattr(ufl, cell), degree, dim=dim)
 
 
+def _coordinates_as_compiled(mesh):
+    """The mesh's UFL coordinate element made what FFCx compiles it as, before any form exists.
+
+    Why: FFCx 0.5 (Debian 12), analysing a form to compile it, replaces the coordinate element of the form's
+    mesh, in place, by its "equispaced" variant (ffcx/analysis.py, _analyze_form) — the mesh every other form
+    of the model shares.  A form's signature, the JIT cache's key, contains that element, so it depended on
+    whether some form of the mesh had been compiled before (a cache miss) or not (a hit): the twisted
+    plate's tangent came out with one signature in a cold run and another in a warm one, and compiled again
+    (60 s), and the cache filled with copies.  Done here the replacement is a no-op there, and the kernels are
+    the ones FFCx generated anyway.  FFCx 0.9 (Debian 13, basix elements) does nothing of the kind: no-op."""
+    domain = mesh.ufl_domain()
+    element = domain.ufl_coordinate_element()
+    sub = getattr(element, "_sub_element", None)
+    if sub is not None and getattr(sub, "_variant", "set") is None:
+        domain._ufl_coordinate_element = ufl.VectorElement(ufl.FiniteElement(
+            element.family(), element.cell(), element.degree(), element.quadrature_scheme(), variant="equispaced"))
+    return mesh
+
+
+def jit_analysis(form):
+    """FFCx's analysis of a UFL form, as dolfinx's JIT runs it before generating code, without compiling (the
+    test of _coordinates_as_compiled)."""
+    import ffcx.analysis
+    try:
+        import ffcx.parameters                                   # FFCx 0.5: its parameters
+        return ffcx.analysis.analyze_ufl_objects([form], ffcx.parameters.get_parameters())
+    except ImportError:                                          # FFCx 0.9: the scalar type
+        return ffcx.analysis.analyze_ufl_objects([form], PETSc.ScalarType)
+
+
 @quiet_jit()
 def box_mesh(comm, corners, cells):
     """A hexahedral box mesh."""
-    return dolfinx.mesh.create_box(comm, [np.asarray(c, dtype=float) for c in corners],
-                                   list(cells), cell_type=dolfinx.mesh.CellType.hexahedron)
+    return _coordinates_as_compiled(dolfinx.mesh.create_box(
+        comm, [np.asarray(c, dtype=float) for c in corners], list(cells), cell_type=dolfinx.mesh.CellType.hexahedron))
 
 
 @quiet_jit()
 def rectangle_mesh(comm, corners, cells):
     """A quadrilateral mesh of the rectangle with corners (x0, y0), (x1, y1) (geometric dimension 2)."""
-    return dolfinx.mesh.create_rectangle(comm, [np.asarray(c, dtype=float) for c in corners],
-                                         list(cells), cell_type=dolfinx.mesh.CellType.quadrilateral)
+    return _coordinates_as_compiled(dolfinx.mesh.create_rectangle(
+        comm, [np.asarray(c, dtype=float) for c in corners], list(cells),
+        cell_type=dolfinx.mesh.CellType.quadrilateral))
 
 
 @quiet_jit()

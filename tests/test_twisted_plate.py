@@ -74,16 +74,21 @@ def test_only_a_twisted_blade_gets_the_curved_reference():
 
 def test_the_same_scene_built_again_has_the_same_forms():
     """The JIT cache is keyed on the forms' signatures, so a scene's model built a second time in the same
-    process must give the same ones, however many Constants were made in between.  UFL orders a sum's
-    operands by the repr of their Constants, which holds their global count as a string
-    (compat._constant_counts_of_one_length): before the counts were of one length, the twisted plate's
-    second build in a process (the sweep of meshes below, `--accuracy`, a batch) came out with other
-    residual and tangent signatures and compiled them again, about 60 s for the tangent."""
+    process must give the same ones, however many Constants were made in between and whether or not a form
+    of it was compiled first.  Two causes made them differ, both on Debian 12's UFL/FFCx: UFL orders a
+    sum's operands by the repr of their Constants, which holds their global count as a string
+    (compat._constant_counts_of_one_length); FFCx's analysis of a form replaced its mesh's coordinate
+    element in place (compat._coordinates_as_compiled).  The twisted plate's tangent then came out with
+    another signature in the second build of a process, or after a cache miss of its residual, and
+    compiled again, about 60 s."""
+    names = ("residual", "tangent", "mass", "gyroscopic")
     signatures = []
-    for extra in (0, 7, 93):            # Constants made in between, as other models would
-        sc = _scene("plate", (4, 1), 30.0, 6.0)
+    for extra, analysed_first in ((0, False), (7, True), (93, False)):   # Constants made in between, as
+        sc = _scene("plate", (4, 1), 30.0, 6.0)                          # other models would
         model = build(sc.models[0], sc, MPI.COMM_WORLD)
-        signatures.append({k: model._ufl[k].signature() for k in ("residual", "tangent", "mass", "gyroscopic")})
+        if analysed_first:               # what a JIT cache miss of the residual does before the others compile
+            compat.jit_analysis(model._ufl["residual"])
+        signatures.append({k: model._ufl[k].signature() for k in names})
         for _ in range(extra):
             compat.constant(model.mesh, 0.0)
     assert signatures[1] == signatures[0] and signatures[2] == signatures[0]
