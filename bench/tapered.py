@@ -4,7 +4,7 @@ published tables and the 1D references of rotblade.published, at two or three me
 Blade of rotblade.published.scene: L = 1, h₀ = 0.01, b₀ = 0.03, ν = 0, ρA₀L⁴/(EI₀) = 1 (frequencies
 are the tables' ω̄).  Solid and plate Q2, resolution along the span × width (× thickness); GEBT
 Lagrange degree 3, resolution the elements along the span; the ANCF types 16 and 32 elements.  A
-model refusing a blade (the plate and the ANCF types a twist, as their registry flags say) gets no
+model refusing a blade (the ANCF types a twist, as their registry flags say) gets no
 row; the refusals are listed under the table.  About 4 minutes on 2 cores.
 
     python bench/tapered.py [--out docs/results]   -> tapered.md
