@@ -297,7 +297,7 @@ def solid_measure(repeats=3):
         m.form(name)                    # JIT compilation is not what is measured
     from petsc4py import PETSc
     PETSc.Log.begin()
-    lu_events = [PETSc.Log.Event(n) for n in ("MatLUFactorNum", "MatCholFctrNum")]   # LU or LDLᵀ (the default)
+    lu_events = [PETSc.Log.Event(n) for n in KERNEL_EVENTS["numeric factorisation"]]   # LDLᵀ (the default) or LU
     lu_count = lambda: sum(e.getPerfInfo()["count"] for e in lu_events)   # noqa: E731
     omega = peers.OMEGA0
 
@@ -489,9 +489,6 @@ def drift_note(row):
 
 def tables_floor_text(T):
     """What the libraries alone cost of `rotblade tables`' CPU time, and what the target leaves rotblade."""
-    if "floor_median" not in T:                 # a performance.json of before the floor was measured
-        return (f"; start-up, imports and the files ≈ {max(T['cpu_median'] - T['inprocess']['cpu'], 0):.2f} s CPU "
-                "(the CLI's time less the in-process computation)")
     return (f"; **the libraries alone take {T['floor_median']:.2f} s CPU**, {at_issue_speed(T['floor_median'], T):.2f} s at "
             f"the issue's machine speed (a process of the same interpreter that "
             f"only imports the third-party modules the command loads — {', '.join(T['libraries'])}; MPI and PETSc "
@@ -542,19 +539,25 @@ def floor_verdict(floor, measured, target):
             f"operations, labels, strain), which takes {measured - floor:.2f} today")
 
 
+def yardstick_around(row):
+    """The geometric mean of `row`'s yardstick readings before and after it [ms], or None."""
+    ys = row.get("yardstick_ms") or []
+    return float(np.sqrt(ys[0] * ys[1])) if len(ys) >= 2 else None
+
+
 def at_issue_speed(seconds, row):
     """`seconds` measured beside `row`'s yardstick readings, at the speed of the issue's quiet machine (where
     the yardstick read QUIET_YARDSTICK_MS): a target in seconds was set there, and this machine's own speed
     drifts by up to 2× within a day with no other process running (its host's load)."""
-    ys = row.get("yardstick_ms") or []
-    return seconds * QUIET_YARDSTICK_MS / float(np.sqrt(np.prod(ys[:2]))) if len(ys) >= 2 else seconds
+    ms = yardstick_around(row)
+    return seconds * QUIET_YARDSTICK_MS / ms if ms else seconds
 
 
 def speed_note(seconds, row):
     """" (at the issue's machine speed: X s)", the figure the verdict is on."""
+    ms = yardstick_around(row)
     return (f" (**{at_issue_speed(seconds, row):.2f} s at the issue's machine speed**: × {QUIET_YARDSTICK_MS:g} ms / "
-            f"the yardstick's {float(np.sqrt(np.prod(row['yardstick_ms'][:2]))):.2f} ms around this row)"
-            if len(row.get("yardstick_ms") or []) >= 2 else "")
+            f"the yardstick's {ms:.2f} ms around this row)" if ms else "")
 
 
 def verdict(ok):

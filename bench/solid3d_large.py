@@ -23,7 +23,6 @@ for _k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import argparse                                                      # noqa: E402
 import json                                                          # noqa: E402
-import platform                                                      # noqa: E402
 import resource                                                      # noqa: E402
 import shutil                                                        # noqa: E402
 import subprocess                                                    # noqa: E402
@@ -119,18 +118,14 @@ def fits(rows, target=1_000_000):
 
 
 def load_verdict(doc):
-    """The conditions' verdict, quiet or loaded (bench/machine.py's `quiet`): from the other processes' share of
-    the cores where the run measured it, else from the 1-minute loads its conditions record."""
+    """The verdict, quiet or loaded, of a run whose conditions do not say it: bench/machine.py's `conditions`
+    sentence does (the runs since it is used here); an older run's is judged by the 1-minute loads it records."""
     import re
     from machine import quiet
-    if "others_share" in doc:
-        q = quiet(doc["load_before"], doc["load_after"], doc["others_share"])
-    else:
-        m = re.search(r"1-min load ([0-9.]+) before, ([0-9.]+) after", doc["conditions"])
-        if not m:
-            return ""
-        q = quiet(float(m[1]), float(m[2]))
-    return ("  **Quiet machine.**" if q else
+    m = re.search(r"1-min load ([0-9.]+) before, ([0-9.]+) after", doc["conditions"])
+    if "**quiet**" in doc["conditions"] or "**loaded**" in doc["conditions"] or not m:
+        return ""
+    return ("  **Quiet machine.**" if quiet(float(m[1]), float(m[2])) else
             "  **Loaded machine** (other jobs shared the 2 cores): absolute times are upper bounds.")
 
 
@@ -138,7 +133,7 @@ def page(doc):
     rows = doc["rows"]
     direct = {tuple(r["resolution"]): r for r in rows if r["solver"] == "direct" and r.get("ok") and r["ranks"] == 1}
     lines = ["# The solid on large meshes: MUMPS against CG + GAMG", "",
-             f"Conditions: {doc['conditions']}.  `bench/solid3d_large.py`: the paper's blade, Q{DEGREE} hexahedra, "
+             f"Conditions: {doc['conditions'].rstrip('.')}.  `bench/solid3d_large.py`: the paper's blade, Q{DEGREE} hexahedra, "
              "one speed at ω0 from rest (nonlinear equilibrium), Coriolis off (EPS GHEP, shift-and-invert about 0, "
              "6 modes), each case in a process of its own; time and memory summed over the ranks "
              "(getrusage maxrss); one BLAS thread." + load_verdict(doc), "",
@@ -245,7 +240,7 @@ def main(argv=None):
         return 0
     cases = ([(tuple(int(v) for v in c.split(":")[0].split("x")), c.split(":")[1]) for c in args.cases]
              if args.cases is not None else [(res, s) for res, solvers in CASES for s in solvers])
-    from machine import busy_since_boot, others_share
+    from machine import busy_since_boot, conditions, others_share
     rows = []
     load0, mark = os.getloadavg()[0], busy_since_boot()
     for res, solver in cases:
@@ -258,10 +253,7 @@ def main(argv=None):
                 r = run(res, solver, args.bound, ranks=n)
                 print(json.dumps({k: v for k, v in r.items() if k != "seconds"}), flush=True)
                 rows.append(r)
-    load1, others = os.getloadavg()[0], others_share(mark)
-    doc = {"conditions": f"{platform.platform()}, {os.cpu_count()} cores, 1-min load {load0:.1f} before, "
-                         f"{load1:.1f} after, other processes {100 * others:.1f} % of the cores",
-           "load_before": load0, "load_after": load1, "others_share": others,
+    doc = {"conditions": conditions(load0, os.getloadavg()[0], others_share(mark)),
            "case": f"paper blade Q{DEGREE}, EPS (Coriolis off)", "rows": rows}
     doc["fits"] = fits(rows)
     prev = out / "solid3d_large.json"
